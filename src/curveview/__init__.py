@@ -1,0 +1,48 @@
+"""curveview: the same animation curve as Maya and as Houdini evaluate it.
+
+The public API, for scripts and the other parts of curveview::
+
+    import curveview as cv
+    slope, accel = cv.maya_to_houdini(angle=30.0, weight=4.0, fps=24)
+    curve = cv.MayaCurve([cv.MayaKey(1, 0.0), cv.MayaKey(12, 5.0)], fps=24, weighted=True)
+    channel = cv.to_houdini(curve)
+    report = cv.compare(curve, channel)
+
+This package imports no Qt; the window lives in :mod:`curveview.gui`.
+"""
+
+from curveview.bridge import Reason, Report, SegmentReport, compare, comparison_frames, to_houdini, to_maya
+from curveview.convert import accel_from_ratio, houdini_to_maya, maya_to_houdini, ratio_from_accel
+from curveview.document import Document, FormatError
+from curveview.formats import load, save
+from curveview.houdini import HoudiniChannel, HoudiniKey, UnevaluatedExpressionWarning
+from curveview.maya import INFINITY_MODES, TANGENT_TYPES, MayaCurve, MayaKey, MayaTangents
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "INFINITY_MODES",
+    "TANGENT_TYPES",
+    "Document",
+    "FormatError",
+    "HoudiniChannel",
+    "HoudiniKey",
+    "MayaCurve",
+    "MayaKey",
+    "MayaTangents",
+    "Reason",
+    "Report",
+    "SegmentReport",
+    "UnevaluatedExpressionWarning",
+    "__version__",
+    "accel_from_ratio",
+    "compare",
+    "comparison_frames",
+    "houdini_to_maya",
+    "load",
+    "maya_to_houdini",
+    "ratio_from_accel",
+    "save",
+    "to_houdini",
+    "to_maya",
+]

@@ -1,0 +1,171 @@
+"""File formats: one module per format, looked up by file suffix.
+
+Each format module exposes ``read(path) -> Document`` and, where writing
+makes sense, ``write(document, path)``.  Adding a format is one module plus
+one line in :data:`FORMATS`.  Modules are imported only when used, so that
+optional packages (ufbx, pygltflib) are needed only for their formats.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+
+from curveview.document import Document, FormatError
+
+
+@dataclass(frozen=True)
+class FormatSpec:
+    """A registered file format.
+
+    Attributes
+    ----------
+    name
+        Short name used with ``format=`` (``"ma"``, ``"chn"``, ...).
+    module
+        Module under :mod:`curveview.formats` that implements it.
+    suffixes
+        File suffixes, lower case with the dot.
+    writable
+        Whether the module has ``write``.
+    description
+        One line for help texts and file dialogs.
+    """
+
+    name: str
+    module: str
+    suffixes: tuple[str, ...]
+    writable: bool
+    description: str
+
+    def load_module(self) -> ModuleType:
+        """Import the implementing module."""
+        return importlib.import_module(f"curveview.formats.{self.module}")
+
+
+#: The registry: one line per format.
+FORMATS: tuple[FormatSpec, ...] = (
+    FormatSpec("ma", "maya_ascii", (".ma",), False, "Maya ASCII scene"),
+    FormatSpec("anim", "anim", (".anim",), True, "Maya animImportExport"),
+    FormatSpec("atom", "atom", (".atom",), False, "Maya ATOM"),
+    FormatSpec("hip", "hip", (".hip", ".hipnc", ".hiplc"), False, "Houdini scene (cpio)"),
+    FormatSpec("chn", "chn", (".chn",), True, "Houdini channel block"),
+    FormatSpec("hscript", "hscript", (".cmd", ".hscript"), True, "Houdini hscript chadd/chkey"),
+    FormatSpec("fbx", "fbx", (".fbx",), False, "FBX (through ufbx)"),
+    FormatSpec("gltf", "gltf", (".gltf", ".glb"), False, "glTF 2.0 animation (through pygltflib)"),
+    FormatSpec("json", "json_doc", (".json", ".curveview"), True, "curveview JSON document"),
+    FormatSpec("mb", "maya_binary", (".mb",), False, "Maya binary (not supported)"),
+)
+
+
+def spec_for(path: str | Path, format: str | None = None) -> FormatSpec:
+    """The format for ``path``: by ``format`` name if given, else by suffix.
+
+    Raises
+    ------
+    FormatError
+        If the name or suffix is not registered.
+    """
+    if format is not None:
+        for spec in FORMATS:
+            if spec.name == format:
+                return spec
+        raise FormatError(path, f"unknown format {format!r}; expected one of {', '.join(s.name for s in FORMATS)}")
+    suffix = Path(path).suffix.lower()
+    for spec in FORMATS:
+        if suffix in spec.suffixes:
+            return spec
+    known = ", ".join(sfx for s in FORMATS for sfx in s.suffixes)
+    raise FormatError(path, f"unknown file suffix {suffix or '(none)'!r}; expected one of {known}")
+
+
+def _reader(spec: FormatSpec) -> Callable[[Path], Document]:
+    module = spec.load_module()
+    return module.read  # type: ignore[no-any-return]
+
+
+def load(path: str | Path, format: str | None = None) -> Document:
+    """Read a file into a :class:`Document`.
+
+    Parameters
+    ----------
+    path
+        The file.
+    format
+        A format name from :data:`FORMATS`, to override the suffix.
+
+    Raises
+    ------
+    FormatError
+        For any reading failure: missing file, directory, broken content.
+    """
+    file = Path(path)
+    spec = spec_for(file, format)
+    if not file.exists():
+        raise FormatError(file, "no such file")
+    if file.is_dir():
+        raise FormatError(file, "is a directory, expected a file")
+    try:
+        document = _reader(spec)(file)
+    except FormatError:
+        raise
+    except (UnicodeDecodeError, ValueError, IndexError, KeyError, OverflowError, TypeError) as error:
+        raise FormatError(file, f"cannot read as {spec.description}: {error}") from error
+    except OSError as error:
+        raise FormatError(file, f"cannot read: {error.strerror or error}") from error
+    if document.source is None:
+        document.source = file
+    if not document.format:
+        document.format = spec.name
+    return document
+
+
+def save(document: Document, path: str | Path, format: str | None = None) -> None:
+    """Write a document, converting its curves to the target package's model when needed.
+
+    The file is written atomically: to a temporary file beside it, then renamed,
+    so a failure part-way never leaves half a file or damages the old one.
+
+    Raises
+    ------
+    FormatError
+        If the format cannot be written or the write fails.
+    """
+    file = Path(path)
+    spec = spec_for(file, format)
+    if not spec.writable:
+        writable = ", ".join(s.name for s in FORMATS if s.writable)
+        raise FormatError(file, f"{spec.description} cannot be written; write one of {writable}")
+    module = spec.load_module()
+    atomic_write(file, lambda tmp: module.write(document, tmp))
+
+
+def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
+    """Call ``write(temporary_path)``, then rename the temporary file onto ``path``.
+
+    On any failure the temporary file is removed and ``path`` is left as it was.
+    """
+    directory = path.parent if str(path.parent) else Path(".")
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except FormatError:
+        tmp.unlink(missing_ok=True)
+        raise
+    except OSError as error:
+        tmp.unlink(missing_ok=True)
+        raise FormatError(path, f"cannot write: {error.strerror or error}") from error
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+__all__ = ["FORMATS", "FormatSpec", "atomic_write", "load", "save", "spec_for"]

@@ -1,0 +1,424 @@
+"""Houdini's animation channel: keys, segment functions and extrapolation.
+
+Units
+-----
+* ``frame``: Houdini frames; time in seconds is ``(frame - 1) / fps`` (frame 1 is time 0).
+* ``slope``: value per second.
+* ``accel``: the handle's Euclidean length in (seconds, value) space; ``None``
+  means Houdini's default, one third of the adjacent segment's length as a
+  handle length, ``(L / 3) * sqrt(1 + slope^2)`` (SEMANTICS.md §1).
+
+A channel is a run of segments; key ``i`` starts segment ``i`` and its
+``function`` is that segment's expression.  Evaluation follows SEMANTICS §4
+and is vectorised.
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from curveview import kernels
+from curveview._validate import choice, finite, optional_finite, optional_length
+from curveview.maya import _correct_regressing
+from curveview.units import check_fps
+
+FloatArray = NDArray[np.float64]
+
+#: Segment functions curveview evaluates.
+FUNCTIONS: tuple[str, ...] = ("constant", "linear", "bezier", "cubic", "ease", "easein", "easeout")
+#: Functions whose Houdini definition is reconstructed, drawn as approximations (SEMANTICS §4).
+APPROXIMATE_FUNCTIONS = frozenset({"ease", "easein", "easeout"})
+#: Extrapolation modes before the first and after the last key.
+EXTRAPOLATIONS: tuple[str, ...] = ("hold", "slope", "cycle", "cycleoffset", "oscillate")
+_EXTRAPOLATION_ALIASES = {"extend": "hold", "constant": "hold", "default": "hold", "repeat": "cycle"}
+_FUNCTION_CALL = re.compile(r"^\s*([A-Za-z_]\w*)\s*\(\s*\)\s*$")
+
+
+class UnevaluatedExpressionWarning(UserWarning):
+    """A segment's expression is not one curveview evaluates; the segment is drawn as a gap."""
+
+
+def function_name(expression: str) -> str | None:
+    """The evaluated function an expression calls (``"bezier()"`` -> ``"bezier"``), or None."""
+    match = _FUNCTION_CALL.match(expression)
+    if match and match.group(1) in FUNCTIONS:
+        return match.group(1)
+    return None
+
+
+@dataclass(frozen=True)
+class HoudiniKey:
+    """One Houdini key.
+
+    Parameters
+    ----------
+    frame
+        Key frame in Houdini's numbering (time ``(frame - 1) / fps``).
+    value
+        The key's value; the value leaving the key (out value).
+    in_slope, out_slope
+        Slopes entering and leaving the key, value per second.
+    in_accel, out_accel
+        Accels (handle lengths in (seconds, value) space), >= 0; ``None`` for
+        Houdini's default one-third accel.
+    function
+        Expression of the segment that follows the key, e.g. ``"bezier()"``.
+    in_value
+        The value entering the key, when it differs from ``value`` (untied).
+    metadata
+        Flags a reader keeps without interpreting (auto-slope letters, ...).
+
+    Raises
+    ------
+    ValueError
+        For a non-finite number or a negative accel.
+    """
+
+    frame: float
+    value: float
+    in_slope: float = 0.0
+    out_slope: float = 0.0
+    in_accel: float | None = None
+    out_accel: float | None = None
+    function: str = "bezier()"
+    in_value: float | None = None
+    metadata: Mapping[str, Any] = field(default_factory=dict, compare=False)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        set_(self, "frame", finite(self.frame, "key frame"))
+        where = f"key at frame {self.frame:g}"
+        set_(self, "value", finite(self.value, f"{where}: value"))
+        set_(self, "in_slope", finite(self.in_slope, f"{where}: in_slope"))
+        set_(self, "out_slope", finite(self.out_slope, f"{where}: out_slope"))
+        set_(self, "in_accel", optional_length(self.in_accel, f"{where}: in_accel"))
+        set_(self, "out_accel", optional_length(self.out_accel, f"{where}: out_accel"))
+        set_(self, "in_value", optional_finite(self.in_value, f"{where}: in_value"))
+        if not isinstance(self.function, str):
+            raise ValueError(f"{where}: function must be a string, got {self.function!r}")
+
+    @property
+    def entering_value(self) -> float:
+        """The value entering the key (``in_value`` if untied, else ``value``)."""
+        return self.value if self.in_value is None else self.in_value
+
+
+def default_accel(seglen: ArrayLike, slope: ArrayLike) -> Any:
+    """Houdini's default accel, ``(L / 3) * sqrt(1 + S^2)``, for a segment of ``seglen`` seconds."""
+    return np.asarray(seglen, dtype=np.float64) / 3.0 * np.sqrt(1.0 + np.asarray(slope, dtype=np.float64) ** 2)
+
+
+@dataclass(frozen=True, eq=False)
+class HoudiniChannel:
+    """A Houdini animation channel.
+
+    Parameters
+    ----------
+    keys
+        Keys in strictly increasing frame order.
+    fps
+        Frame rate, > 0.
+    before, after
+        Extrapolation before the first and after the last key, one of
+        :data:`EXTRAPOLATIONS` (``extend`` and ``constant`` mean ``hold``).
+    name
+        Channel name, usually ``node/parm``.
+    default
+        The channel's value when it has no keys.
+    metadata
+        Data a reader keeps without interpreting.
+
+    Raises
+    ------
+    ValueError
+        For fps <= 0, keys out of time order or an unknown extrapolation.
+    """
+
+    keys: tuple[HoudiniKey, ...]
+    fps: float = 24.0
+    before: str = "hold"
+    after: str = "hold"
+    name: str = ""
+    default: float = 0.0
+    metadata: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        keys = tuple(self.keys) if isinstance(self.keys, Iterable) else self.keys
+        for i, key in enumerate(keys):
+            if not isinstance(key, HoudiniKey):
+                raise ValueError(f"channel {self.name!r}: key {i} must be a HoudiniKey, got {type(key).__name__}")
+        for i in range(1, len(keys)):
+            if not keys[i].frame > keys[i - 1].frame:
+                raise ValueError(
+                    f"channel {self.name!r}: keys out of time order: key {i} at frame {keys[i].frame:g} "
+                    f"does not come after key {i - 1} at frame {keys[i - 1].frame:g}"
+                )
+        set_(self, "keys", keys)
+        set_(self, "fps", check_fps(self.fps, f"channel {self.name!r}: fps"))
+        set_(self, "default", finite(self.default, f"channel {self.name!r}: default"))
+        for attr in ("before", "after"):
+            mode = choice(getattr(self, attr), EXTRAPOLATIONS, f"{attr} extrapolation", _EXTRAPOLATION_ALIASES)
+            set_(self, attr, mode)
+
+    # -- arrays ---------------------------------------------------------------
+
+    @cached_property
+    def frames(self) -> FloatArray:
+        """Key frames (Houdini numbering)."""
+        return np.array([k.frame for k in self.keys], dtype=np.float64)
+
+    @cached_property
+    def seconds(self) -> FloatArray:
+        """Key times in seconds, ``(frame - 1) / fps``."""
+        return (self.frames - 1.0) / self.fps
+
+    @cached_property
+    def values(self) -> FloatArray:
+        """Values leaving each key."""
+        return np.array([k.value for k in self.keys], dtype=np.float64)
+
+    @cached_property
+    def in_values(self) -> FloatArray:
+        """Values entering each key."""
+        return np.array([k.entering_value for k in self.keys], dtype=np.float64)
+
+    @cached_property
+    def functions(self) -> tuple[str | None, ...]:
+        """Per segment: the evaluated function name, or None for an expression curveview does not evaluate."""
+        return tuple(function_name(k.function) for k in self.keys[:-1])
+
+    @cached_property
+    def warnings(self) -> tuple[str, ...]:
+        """Messages about segments that are not evaluated (drawn as gaps)."""
+        out = []
+        for i, (key, name) in enumerate(zip(self.keys[:-1], self.functions, strict=True)):
+            if name is None:
+                out.append(
+                    f"channel {self.name!r}: segment {i} (frame {key.frame:g}) uses expression "
+                    f"{key.function!r}, which curveview does not evaluate; drawn as a gap"
+                )
+        return tuple(out)
+
+    @cached_property
+    def accels(self) -> tuple[FloatArray, FloatArray]:
+        """Resolved ``(in_accel, out_accel)`` per key, defaults filled in (outer ends use L = 1 s)."""
+        t = self.seconds
+        n = len(t)
+        dt = np.diff(t)
+        in_len = np.concatenate([[1.0], dt]) if n else np.zeros(0)
+        out_len = np.concatenate([dt, [1.0]]) if n else np.zeros(0)
+        in_slope = np.array([k.in_slope for k in self.keys], dtype=np.float64)
+        out_slope = np.array([k.out_slope for k in self.keys], dtype=np.float64)
+        in_acc = np.array([np.nan if k.in_accel is None else k.in_accel for k in self.keys], dtype=np.float64)
+        out_acc = np.array([np.nan if k.out_accel is None else k.out_accel for k in self.keys], dtype=np.float64)
+        in_acc = np.where(np.isnan(in_acc), default_accel(in_len, in_slope), in_acc)
+        out_acc = np.where(np.isnan(out_acc), default_accel(out_len, out_slope), out_acc)
+        return in_acc, out_acc
+
+    @cached_property
+    def regressing(self) -> NDArray[np.bool_]:
+        """Per segment: True where a bezier() segment's handles regress (correction reconstructed)."""
+        a, b = self._handle_times()
+        bez = np.array([f == "bezier" for f in self.functions], dtype=bool)
+        return bez & ((a > 1.0) | (b < 0.0))
+
+    def _handle_times(self) -> tuple[FloatArray, FloatArray]:
+        t = self.seconds
+        dt = np.diff(t)
+        in_acc, out_acc = self.accels
+        s0 = np.array([k.out_slope for k in self.keys[:-1]], dtype=np.float64)
+        s1 = np.array([k.in_slope for k in self.keys[1:]], dtype=np.float64)
+        a = out_acc[:-1] / np.sqrt(1.0 + s0**2) / dt
+        b = (dt - in_acc[1:] / np.sqrt(1.0 + s1**2)) / dt
+        return a, b
+
+    @cached_property
+    def _polys(self) -> kernels.SpanPolys:
+        return _segment_polys(self)
+
+    # -- evaluation -----------------------------------------------------------
+
+    def evaluate(self, frames: ArrayLike) -> FloatArray:
+        """Evaluate the channel at Houdini frames (time ``(frame - 1) / fps``).
+
+        Segments whose expression curveview does not evaluate give NaN, and a
+        :class:`UnevaluatedExpressionWarning` names the expression.
+        """
+        frames_array = np.asarray(frames, dtype=np.float64)
+        return self.evaluate_seconds((frames_array - 1.0) / self.fps)
+
+    def evaluate_seconds(self, seconds: ArrayLike) -> FloatArray:
+        """Evaluate the channel at times in seconds."""
+        t = np.asarray(seconds, dtype=np.float64)
+        shape = t.shape
+        flat = t.ravel()
+        n = len(self.keys)
+        if n == 0:
+            return np.full(shape, self.default)
+        for message in self.warnings:
+            warnings.warn(message, UnevaluatedExpressionWarning, stacklevel=2)
+        t_first, t_last = self.seconds[0], self.seconds[-1]
+        pre = flat < t_first
+        post = flat > t_last
+        inside = ~(pre | post)
+        out = np.empty(flat.shape, dtype=np.float64)
+        if np.any(inside):
+            out[inside] = self._evaluate_inside(flat[inside])
+        if np.any(pre):
+            out[pre] = self._extrapolate(flat[pre], self.before, True)
+        if np.any(post):
+            out[post] = self._extrapolate(flat[post], self.after, False)
+        return out.reshape(shape)
+
+    def _evaluate_inside(self, t: FloatArray) -> FloatArray:
+        times = self.seconds
+        n = len(times)
+        if n == 1:
+            return np.full(t.shape, self.values[0])
+        span = np.searchsorted(times, t, side="right") - 1
+        np.clip(span, 0, n - 2, out=span)
+        out = kernels.eval_spans(self._polys, span, t)
+        # At the last key there is no segment to start: its own value.
+        at_end = t >= times[-1]
+        if np.any(at_end):
+            out[at_end] = self.values[-1]
+        return out
+
+    def _extrapolate(self, t: FloatArray, mode: str, is_pre: bool) -> FloatArray:
+        times = self.seconds
+        t_first, t_last = times[0], times[-1]
+        first_value = self.in_values[0]
+        last_value = self.values[-1]
+        if mode == "hold":
+            return np.full(t.shape, first_value if is_pre else last_value)
+        if mode == "slope":
+            if is_pre:
+                return first_value + (t - t_first) * self.keys[0].in_slope
+            return last_value + (t - t_last) * self.keys[-1].out_slope
+        # cycle, cycleoffset, oscillate (reconstructed: folded as Maya folds time, without ticks).
+        length = t_last - t_first
+        if length == 0.0:
+            return np.full(t.shape, last_value)
+        r = (t - (t_first if is_pre else t_last)) / length
+        phase = np.abs(r - np.trunc(r)) * length
+        k = np.abs(np.trunc(r)) + 1.0
+        if mode in ("cycle", "cycleoffset"):
+            tau = t_last - phase if is_pre else t_first + phase
+        else:
+            odd = np.fmod(k, 2.0) == 1.0
+            tau = np.where(odd, t_first + phase, t_last - phase) if is_pre else np.where(odd, t_last - phase, t_first + phase)
+        np.clip(tau, t_first, t_last, out=tau)
+        folded = self._evaluate_inside(tau)
+        if mode == "cycleoffset":
+            offset = k * (last_value - self.values[0])
+            folded = folded - offset if is_pre else folded + offset
+        return folded
+
+    # -- convenience ----------------------------------------------------------
+
+    def replace(self, **changes: Any) -> HoudiniChannel:
+        """A copy with some fields changed (keys are re-validated)."""
+        fields = {
+            "keys": self.keys,
+            "fps": self.fps,
+            "before": self.before,
+            "after": self.after,
+            "name": self.name,
+            "default": self.default,
+            "metadata": self.metadata,
+        }
+        fields.update(changes)
+        return HoudiniChannel(**fields)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, HoudiniChannel):
+            return NotImplemented
+        return (
+            self.keys == other.keys
+            and self.fps == other.fps
+            and self.before == other.before
+            and self.after == other.after
+            and self.name == other.name
+            and self.default == other.default
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return (
+            f"HoudiniChannel(name={self.name!r}, keys={len(self.keys)}, fps={self.fps:g}, "
+            f"before={self.before}, after={self.after})"
+        )
+
+
+def _segment_polys(channel: HoudiniChannel) -> kernels.SpanPolys:
+    t = channel.seconds
+    n = len(t)
+    m = max(n - 1, 0)
+    t0, t1 = t[:-1], t[1:]
+    dt = t1 - t0
+    v0 = channel.values[:-1]
+    v1 = channel.in_values[1:]
+    dv = v1 - v0
+    s0 = np.array([k.out_slope for k in channel.keys[:-1]], dtype=np.float64)
+    s1 = np.array([k.in_slope for k in channel.keys[1:]], dtype=np.float64)
+    names = np.array([f if f is not None else "" for f in channel.functions], dtype=object)
+    zeros = np.zeros(m)
+
+    def hermite(m0: FloatArray, m1: FloatArray) -> FloatArray:
+        return np.stack(
+            [v0, m0 * dt, 3.0 * dv - (2.0 * m0 + m1) * dt, (m0 + m1) * dt - 2.0 * dv], axis=-1
+        )
+
+    value_coeffs = np.full((m, 4), np.nan)
+    time_coeffs = np.tile(np.array([1.0, 0.0, 0.0]), (m, 1))
+    identity = np.ones(m, dtype=bool)
+
+    def put(mask: NDArray[np.bool_], coeffs: FloatArray) -> None:
+        nonlocal value_coeffs
+        value_coeffs = np.where(mask[:, None], coeffs, value_coeffs)
+
+    put(names == "constant", np.stack([v0, zeros, zeros, zeros], axis=-1))
+    put(names == "linear", np.stack([v0, dv, zeros, zeros], axis=-1))
+    put(names == "cubic", hermite(s0, s1))
+    chord = np.divide(dv, dt, out=np.zeros(m), where=dt != 0)
+    put(names == "ease", hermite(zeros, zeros))
+    put(names == "easein", hermite(zeros, chord))
+    put(names == "easeout", hermite(chord, zeros))
+
+    bez = names == "bezier"
+    if np.any(bez):
+        in_acc, out_acc = channel.accels
+        norm0 = np.sqrt(1.0 + s0**2)
+        norm1 = np.sqrt(1.0 + s1**2)
+        a0 = out_acc[:-1] / norm0 / dt
+        b0 = (dt - in_acc[1:] / norm1) / dt
+        p1v = v0 + out_acc[:-1] * s0 / norm0
+        p2v = v1 - in_acc[1:] * s1 / norm1
+        # Regressing handles: Maya's correction (reconstructed for Houdini, SEMANTICS §4).
+        a, b, p1v, p2v = _correct_regressing(a0, b0, p1v, p2v, v0, v1)
+        put(bez, kernels.bezier_value_coeffs(v0, p1v, p2v, v1))
+        tc = kernels.bezier_time_coeffs(a, b)
+        time_coeffs = np.where(bez[:, None], tc, time_coeffs)
+        exact_thirds = (np.abs(a - 1.0 / 3.0) <= 1e-12) & (np.abs(b - 2.0 / 3.0) <= 1e-12)
+        identity = np.where(bez, exact_thirds, identity)
+    table = np.tile(np.linspace(0.0, 1.0, kernels.TABLE_INTERVALS + 1), (m, 1))
+    if np.any(~identity):
+        table[~identity] = kernels.build_table(time_coeffs[~identity])
+    return kernels.SpanPolys(
+        t0=np.ascontiguousarray(t0),
+        dt=np.ascontiguousarray(dt),
+        time_coeffs=time_coeffs,
+        value_coeffs=value_coeffs,
+        identity=identity,
+        table=table,
+    )

@@ -1,0 +1,662 @@
+"""Maya's animation curve: keys, tangents Maya computes, and AnimX-faithful evaluation.
+
+Units
+-----
+* ``frame``: Maya frames at the curve's ``fps``; time in seconds is ``frame / fps``.
+* ``in_angle`` / ``out_angle``: degrees, measured in (frames, value) space.
+* ``in_weight`` / ``out_weight``: the handle's length in (frames, value) space.
+* Internal tangent vectors ``(x, y)``: ``x`` in seconds, ``y`` in value units;
+  the Bezier handle is one third of the vector (SEMANTICS.md §1).
+
+Evaluation follows SEMANTICS.md §3 (AnimX, commit 11c31ac, 64-bit time) and is
+fully vectorised: :meth:`MayaCurve.evaluate` takes an array of frames.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from curveview import kernels
+from curveview._validate import choice, finite, optional_finite, optional_length
+from curveview.units import MAYA_TICKS_PER_SECOND, check_fps
+
+FloatArray = NDArray[np.float64]
+
+#: Tangent types a Maya key can have.
+TANGENT_TYPES: tuple[str, ...] = (
+    "fixed",
+    "linear",
+    "flat",
+    "step",
+    "stepnext",
+    "spline",
+    "clamped",
+    "plateau",
+    "auto",
+    "automix",
+    "autoease",
+)
+#: Tangent types whose numbers Maya computes from the neighbouring keys.
+COMPUTED_TYPES = frozenset(TANGENT_TYPES) - {"fixed"}
+#: Computed types whose rule is reconstructed (no public ground truth; SEMANTICS §3).
+RECONSTRUCTED_TYPES = frozenset({"clamped", "plateau"})
+#: Maya infinity modes.
+INFINITY_MODES: tuple[str, ...] = ("constant", "linear", "cycle", "cycle_relative", "oscillate")
+_INFINITY_ALIASES = {"cycleRelative": "cycle_relative", "cycle_offset": "cycle_relative"}
+
+#: Span kinds, as stored in :attr:`MayaCurve.span_kinds`.
+SPAN_CURVE, SPAN_LINEAR, SPAN_STEP, SPAN_STEPNEXT = 0, 1, 2, 3
+SPAN_KIND_NAMES = ("curve", "linear", "step", "stepnext")
+
+_TIME_EPS = 1e-10  # seconds: two times this close are equal (AnimX)
+_DBL_EPS = 1e-10  # AnimX's kDblEpsilon
+_CLAMPED_THRESHOLD = 0.05  # reconstructed: see SEMANTICS §3 "clamped"
+
+
+@dataclass(frozen=True)
+class MayaKey:
+    """One Maya key.
+
+    Parameters
+    ----------
+    frame
+        Key time in Maya frames (may be fractional).
+    value
+        Key value in the curve's units (degrees for rotation curves).
+    in_type, out_type
+        Tangent types, one of :data:`TANGENT_TYPES`.
+    in_angle, out_angle
+        Tangent angles in degrees in (frames, value) space, in [-90, 90];
+        ``None`` to compute them from the type.
+    in_weight, out_weight
+        Tangent weights (handle lengths in (frames, value) space), >= 0;
+        ``None`` for the default (one third of the span).  Unused on
+        non-weighted curves.
+
+    Raises
+    ------
+    ValueError
+        For a non-finite number, an angle outside [-90, 90], a negative
+        weight or an unknown tangent type.
+    """
+
+    frame: float
+    value: float
+    in_type: str = "auto"
+    out_type: str = "auto"
+    in_angle: float | None = None
+    in_weight: float | None = None
+    out_angle: float | None = None
+    out_weight: float | None = None
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        set_(self, "frame", finite(self.frame, "key frame"))
+        where = f"key at frame {self.frame:g}"
+        set_(self, "value", finite(self.value, f"{where}: value"))
+        set_(self, "in_type", choice(self.in_type, TANGENT_TYPES, f"{where}: in tangent type"))
+        set_(self, "out_type", choice(self.out_type, TANGENT_TYPES, f"{where}: out tangent type"))
+        for side in ("in", "out"):
+            angle = optional_finite(getattr(self, f"{side}_angle"), f"{where}: {side}_angle")
+            if angle is not None and abs(angle) > 90.0:
+                raise ValueError(f"{where}: {side}_angle must be within [-90, 90] degrees, got {angle!r}")
+            set_(self, f"{side}_angle", angle)
+            weight = optional_length(getattr(self, f"{side}_weight"), f"{where}: {side}_weight")
+            set_(self, f"{side}_weight", weight)
+
+
+@dataclass(frozen=True)
+class MayaTangents:
+    """The resolved tangents of every key of a curve, as arrays (one entry per key).
+
+    Attributes
+    ----------
+    in_x, in_y, out_x, out_y
+        Maya's internal tangent vectors: x in seconds, y in value units.
+        On non-weighted curves these are unit vectors, as Maya stores them.
+    in_angle, out_angle
+        Degrees in (frames, value) space.
+    in_weight, out_weight
+        Handle length in (frames, value) space.  On non-weighted curves,
+        where Maya ignores weights, this is the effective handle of the
+        Hermite span: one third of the span, ``(span_frames / 3) / cos(angle)``.
+    in_computed, out_computed
+        True where the tangent was computed from the key's type rather than given.
+    """
+
+    in_x: FloatArray
+    in_y: FloatArray
+    out_x: FloatArray
+    out_y: FloatArray
+    in_angle: FloatArray
+    out_angle: FloatArray
+    in_weight: FloatArray
+    out_weight: FloatArray
+    in_computed: NDArray[np.bool_]
+    out_computed: NDArray[np.bool_]
+
+
+@dataclass(frozen=True, eq=False)
+class MayaCurve:
+    """A Maya animation curve.
+
+    Parameters
+    ----------
+    keys
+        The keys, in strictly increasing frame order.
+    fps
+        Frame rate, frames per second, > 0.
+    weighted
+        Weighted tangents (Bezier spans) or not (Hermite spans).
+    pre_infinity, post_infinity
+        One of :data:`INFINITY_MODES`.
+    name
+        The curve's name, usually ``node.attr``.
+    metadata
+        Anything a reader wants to keep that the model does not interpret
+        (unknown tangent codes, units); not used by evaluation.
+
+    Raises
+    ------
+    ValueError
+        For fps <= 0, keys out of time order, or an unknown infinity mode.
+    """
+
+    keys: tuple[MayaKey, ...]
+    fps: float = 24.0
+    weighted: bool = False
+    pre_infinity: str = "constant"
+    post_infinity: str = "constant"
+    name: str = ""
+    metadata: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        keys = tuple(self.keys) if isinstance(self.keys, Iterable) else self.keys
+        for i, key in enumerate(keys):
+            if not isinstance(key, MayaKey):
+                raise ValueError(f"curve {self.name!r}: key {i} must be a MayaKey, got {type(key).__name__}")
+        for i in range(1, len(keys)):
+            if not keys[i].frame > keys[i - 1].frame:
+                raise ValueError(
+                    f"curve {self.name!r}: keys out of time order: key {i} at frame {keys[i].frame:g} "
+                    f"does not come after key {i - 1} at frame {keys[i - 1].frame:g}"
+                )
+        set_(self, "keys", keys)
+        set_(self, "fps", check_fps(self.fps, f"curve {self.name!r}: fps"))
+        set_(self, "weighted", bool(self.weighted))
+        for attr in ("pre_infinity", "post_infinity"):
+            mode = choice(getattr(self, attr), INFINITY_MODES, f"{attr.replace('_', ' ')} mode", _INFINITY_ALIASES)
+            set_(self, attr, mode)
+
+    # -- arrays ---------------------------------------------------------------
+
+    @cached_property
+    def frames(self) -> FloatArray:
+        """Key frames."""
+        return np.array([k.frame for k in self.keys], dtype=np.float64)
+
+    @cached_property
+    def seconds(self) -> FloatArray:
+        """Key times in seconds (``frame / fps``)."""
+        return self.frames / self.fps
+
+    @cached_property
+    def values(self) -> FloatArray:
+        """Key values."""
+        return np.array([k.value for k in self.keys], dtype=np.float64)
+
+    @cached_property
+    def span_kinds(self) -> NDArray[np.int8]:
+        """Kind of each span (``SPAN_CURVE``, ``SPAN_LINEAR``, ``SPAN_STEP``, ``SPAN_STEPNEXT``)."""
+        n = len(self.keys)
+        kinds = np.full(max(n - 1, 0), SPAN_CURVE, dtype=np.int8)
+        for i in range(n - 1):
+            out_type, in_type = self.keys[i].out_type, self.keys[i + 1].in_type
+            if out_type == "linear" and in_type == "linear":
+                kinds[i] = SPAN_LINEAR
+            elif out_type == "step":
+                kinds[i] = SPAN_STEP
+            elif out_type == "stepnext":
+                kinds[i] = SPAN_STEPNEXT
+        return kinds
+
+    @cached_property
+    def tangents(self) -> MayaTangents:
+        """The resolved tangents of every key (explicit numbers win; SEMANTICS §3)."""
+        return _resolve_tangents(self)
+
+    def handle_normalised_times(self) -> tuple[FloatArray, FloatArray]:
+        """Normalised times ``a, b`` of each span's inner Bezier control points, before correction.
+
+        ``a > 1`` or ``b < 0`` means the span's handles regress (SEMANTICS §2 case 2).
+        """
+        tan = self.tangents
+        t = self.seconds
+        dt = np.diff(t)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a = (tan.out_x[:-1] / 3.0) / dt
+            b = (dt - tan.in_x[1:] / 3.0) / dt
+        return a, b
+
+    @cached_property
+    def regressing(self) -> NDArray[np.bool_]:
+        """Per span: True where a weighted curve's handles regress and Maya corrects them."""
+        if not self.weighted or len(self.keys) < 2:
+            return np.zeros(max(len(self.keys) - 1, 0), dtype=bool)
+        a, b = self.handle_normalised_times()
+        return ((a > 1.0) | (b < 0.0)) & (self.span_kinds == SPAN_CURVE)
+
+    @cached_property
+    def _polys(self) -> kernels.SpanPolys:
+        return _span_polys(self)
+
+    # -- evaluation -----------------------------------------------------------
+
+    def evaluate(self, frames: ArrayLike) -> FloatArray:
+        """Evaluate the curve as Maya does, at Maya frames.
+
+        Parameters
+        ----------
+        frames
+            Sample frames (scalar or array, any order).
+
+        Returns
+        -------
+        ndarray
+            Values, same shape as ``frames`` (a 0-d array for a scalar).
+        """
+        frames_array = np.asarray(frames, dtype=np.float64)
+        return self.evaluate_seconds(frames_array / self.fps)
+
+    def evaluate_seconds(self, seconds: ArrayLike) -> FloatArray:
+        """Evaluate the curve at times in seconds (``frame / fps``)."""
+        t = np.asarray(seconds, dtype=np.float64)
+        shape = t.shape
+        flat = t.ravel()
+        n = len(self.keys)
+        if n == 0:
+            return np.zeros(shape)
+        t_first, t_last = self.seconds[0], self.seconds[-1]
+        out = np.empty(flat.shape, dtype=np.float64)
+        pre = flat < t_first
+        post = flat > t_last
+        inside = ~(pre | post)
+        if np.all(inside):
+            out = self._evaluate_inside(flat)
+            return out.reshape(shape)
+        out[inside] = self._evaluate_inside(flat[inside])
+        for mask, mode, is_pre in ((pre, self.pre_infinity, True), (post, self.post_infinity, False)):
+            if np.any(mask):
+                out[mask] = self._evaluate_infinity(flat[mask], mode, is_pre)
+        return out.reshape(shape)
+
+    def _evaluate_inside(self, t: FloatArray) -> FloatArray:
+        """Evaluate at times within [t_first, t_last] (or anywhere for one key)."""
+        times = self.seconds
+        values = self.values
+        n = len(times)
+        if n == 1:
+            return np.full(t.shape, values[0])
+        # The span whose left key is at or before t.
+        span = np.searchsorted(times, t, side="right") - 1
+        np.clip(span, 0, n - 2, out=span)
+        result = kernels.eval_spans(self._polys, span, t)
+        # At a key's time (within 1e-10 s) the key's value.
+        near_left = np.abs(t - times[span]) <= _TIME_EPS
+        near_right = np.abs(times[span + 1] - t) <= _TIME_EPS
+        if np.any(near_left):
+            result[near_left] = values[span[near_left]]
+        if np.any(near_right):
+            result[near_right] = values[span[near_right] + 1]
+        return result
+
+    def _evaluate_infinity(self, t: FloatArray, mode: str, is_pre: bool) -> FloatArray:
+        times, values = self.seconds, self.values
+        t_first, t_last = times[0], times[-1]
+        if mode == "constant":
+            return np.full(t.shape, values[0] if is_pre else values[-1])
+        if mode == "linear":
+            tan = self.tangents
+            if is_pre:
+                slope = _infinity_slope(tan.in_x[0], tan.in_y[0])
+                return values[0] - (t_first - t) * slope
+            slope = _infinity_slope(tan.out_x[-1], tan.out_y[-1])
+            return values[-1] + (t - t_last) * slope
+        length = t_last - t_first
+        if length == 0.0:
+            return np.zeros(t.shape)
+        r = (t - (t_first if is_pre else t_last)) / length
+        phase = np.abs(r - np.trunc(r)) * length
+        k = np.abs(np.trunc(r)) + 1.0
+        if mode in ("cycle", "cycle_relative"):
+            tau = t_last - phase if is_pre else t_first + phase
+        else:  # oscillate
+            odd = np.fmod(k, 2.0) == 1.0
+            if is_pre:
+                tau = np.where(odd, t_first + phase, t_last - phase)
+            else:
+                tau = np.where(odd, t_last - phase, t_first + phase)
+        ticks = tau * MAYA_TICKS_PER_SECOND
+        tau = np.copysign(np.floor(np.abs(ticks) + 0.5), ticks) / MAYA_TICKS_PER_SECOND
+        np.clip(tau, t_first, t_last, out=tau)
+        folded = self._evaluate_inside(tau)
+        if mode == "cycle_relative":
+            offset = k * (values[-1] - values[0])
+            folded = folded - offset if is_pre else folded + offset
+        return folded
+
+    # -- convenience ----------------------------------------------------------
+
+    def replace(self, **changes: Any) -> MayaCurve:
+        """A copy with some fields changed (keys are re-validated)."""
+        fields = {
+            "keys": self.keys,
+            "fps": self.fps,
+            "weighted": self.weighted,
+            "pre_infinity": self.pre_infinity,
+            "post_infinity": self.post_infinity,
+            "name": self.name,
+            "metadata": self.metadata,
+        }
+        fields.update(changes)
+        return MayaCurve(**fields)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, MayaCurve):
+            return NotImplemented
+        return (
+            self.keys == other.keys
+            and self.fps == other.fps
+            and self.weighted == other.weighted
+            and self.pre_infinity == other.pre_infinity
+            and self.post_infinity == other.post_infinity
+            and self.name == other.name
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return (
+            f"MayaCurve(name={self.name!r}, keys={len(self.keys)}, fps={self.fps:g}, "
+            f"weighted={self.weighted}, pre={self.pre_infinity}, post={self.post_infinity})"
+        )
+
+
+def _infinity_slope(x: float, y: float) -> float:
+    """``tan(atan(y / x))`` as AnimX computes a linear infinity's slope (value per second)."""
+    if abs(x) <= _DBL_EPS:
+        angle = 0.0 if abs(y) <= _DBL_EPS else float(np.sign(y)) * np.pi / 2.0
+    else:
+        angle = float(np.arctan(y / x))
+    return float(np.tan(angle))
+
+
+# -- tangent computation -------------------------------------------------------
+
+
+def _sign(x: FloatArray) -> FloatArray:
+    """sign() with 0 counted as positive (AnimX)."""
+    return np.where(x < 0.0, -1.0, 1.0)
+
+
+def _computed_directions(curve: MayaCurve, side: str) -> tuple[FloatArray, FloatArray]:
+    """Tangent vectors (seconds, value) each key would get from its type on ``side``."""
+    t, v = curve.seconds, curve.values
+    n = len(t)
+    types = [getattr(k, f"{side}_type") for k in curve.keys]
+    if n == 1:
+        return np.ones(1), np.zeros(1)
+    dt = np.diff(t)
+    dv = np.diff(v)
+    # Length of the span on this side (the one neighbour's at an end).
+    if side == "in":
+        span_t = np.concatenate([dt[:1], dt])
+        span_v = np.concatenate([dv[:1], dv])
+    else:
+        span_t = np.concatenate([dt, dt[-1:]])
+        span_v = np.concatenate([dv, dv[-1:]])
+    # Slopes of the spans before and after each key (end keys copy their one span).
+    prev_slope = np.concatenate([[dv[0] / dt[0]], dv / dt])
+    next_slope = np.concatenate([dv / dt, [dv[-1] / dt[-1]]])
+    interior = np.zeros(n, dtype=bool)
+    interior[1:-1] = True
+    # Central difference for spline-like types; end keys aim at their one neighbour.
+    central = np.empty(n)
+    central[1:-1] = (v[2:] - v[:-2]) / (t[2:] - t[:-2])
+    central[0] = prev_slope[0]
+    central[-1] = next_slope[-1]
+
+    x = span_t.copy()
+    y = np.zeros(n)
+    type_array = np.array(types)
+
+    # auto, automix, autoease (AnimX).
+    auto_mask = np.isin(type_array, ("auto", "automix", "autoease")) & interior
+    if np.any(auto_mask):
+        ps, ns = prev_slope, next_slope
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.zeros(n)
+            f[1:-1] = (t[1:-1] - t[:-2]) / (t[2:] - t[:-2])
+        g = 0.5 + (f - 0.5) * (1.5 - 2.0 * (f - 0.5) ** 2)
+        target = np.where(
+            type_array == "auto",
+            central,
+            np.where(type_array == "automix", (1.0 - f) * ps + f * ns, (1.0 - g) * ps + g * ns),
+        )
+        flatten = (_sign(ps) != _sign(ns)) | (_sign(target) != _sign(ns))
+        limit = np.minimum(3.0 * np.abs(ps), 3.0 * np.abs(ns))
+        clamped = np.sign(target) * np.minimum(np.abs(target), limit)
+        slope = np.where(flatten, 0.0, clamped)
+        y = np.where(auto_mask, slope * x, y)
+
+    # linear: towards the neighbour on this side.
+    linear_mask = type_array == "linear"
+    y = np.where(linear_mask, span_v, y)
+
+    # spline (and fixed with no numbers): central slope.
+    spline_mask = np.isin(type_array, ("spline", "fixed"))
+    y = np.where(spline_mask, central * x, y)
+
+    # clamped (reconstructed threshold): spline unless a neighbour is within 0.05.
+    clamped_mask = type_array == "clamped"
+    if np.any(clamped_mask):
+        near = np.zeros(n, dtype=bool)
+        near[1:] |= np.abs(v[:-1] - v[1:]) < _CLAMPED_THRESHOLD
+        near[:-1] |= np.abs(v[1:] - v[:-1]) < _CLAMPED_THRESHOLD
+        y = np.where(clamped_mask, np.where(near, 0.0, central * x), y)
+
+    # plateau (reconstructed): flat at ends and extrema, else no overshoot of neighbours.
+    plateau_mask = type_array == "plateau"
+    if np.any(plateau_mask):
+        extremum = np.zeros(n, dtype=bool)
+        extremum[1:-1] = (v[1:-1] - v[:-2]) * (v[2:] - v[1:-1]) <= 0.0
+        limit = np.minimum(3.0 * np.abs(prev_slope), 3.0 * np.abs(next_slope))
+        slope = np.sign(central) * np.minimum(np.abs(central), limit)
+        slope = np.where(extremum | ~interior, 0.0, slope)
+        y = np.where(plateau_mask, slope * x, y)
+
+    # flat, step, stepnext and auto-type end keys keep y = 0.
+    if not curve.weighted:
+        norm = np.hypot(x, y)
+        x, y = x / norm, y / norm
+    else:
+        x = np.maximum(x, 0.0)
+    return x, y
+
+
+def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
+    fps = curve.fps
+    n = len(curve.keys)
+    result: dict[str, Any] = {}
+    if n == 0:
+        empty = np.zeros(0)
+        return MayaTangents(empty, empty, empty, empty, empty, empty, empty, empty,
+                            np.zeros(0, bool), np.zeros(0, bool))
+    t = curve.seconds
+    dt = np.diff(t) if n > 1 else np.ones(1)
+    for side in ("in", "out"):
+        x, y = _computed_directions(curve, side)
+        span_t = (np.concatenate([dt[:1], dt]) if side == "in" else np.concatenate([dt, dt[-1:]])) if n > 1 else np.ones(1)
+        angles = np.array([np.nan if getattr(k, f"{side}_angle") is None else getattr(k, f"{side}_angle") for k in curve.keys])
+        weights = np.array([np.nan if getattr(k, f"{side}_weight") is None else getattr(k, f"{side}_weight") for k in curve.keys])
+        has_angle = ~np.isnan(angles)
+        has_weight = ~np.isnan(weights) & curve.weighted
+        theta = np.radians(np.where(has_angle, angles, 0.0))
+        if curve.weighted:
+            # Given angle and weight: x = 3 W cos θ / fps, y = 3 W sin θ.
+            both = has_angle & has_weight
+            x = np.where(both, 3.0 * weights * np.cos(theta) / fps, x)
+            y = np.where(both, 3.0 * weights * np.sin(theta), y)
+            # Angle only: the default handle, one third of the span in time.
+            only_angle = has_angle & ~has_weight
+            vertical = np.abs(np.cos(theta)) < 1e-15
+            y = np.where(only_angle, np.where(vertical, np.sign(theta) * span_t * fps, span_t * fps * np.tan(theta)), y)
+            x = np.where(only_angle, np.where(vertical, 0.0, span_t), x)
+            # Weight only: the computed direction, scaled to the weight.
+            only_weight = has_weight & ~has_angle
+            length = np.hypot(fps * x, y)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                scale = np.where(length > 0, 3.0 * weights / length, 0.0)
+            x = np.where(only_weight, x * scale, x)
+            y = np.where(only_weight, y * scale, y)
+        else:
+            # Maya stores a unit vector; only the direction matters.
+            dir_x = np.cos(theta)
+            dir_y = fps * np.sin(theta)
+            norm = np.hypot(dir_x, dir_y)
+            x = np.where(has_angle, dir_x / norm, x)
+            y = np.where(has_angle, dir_y / norm, y)
+        angle = np.degrees(np.arctan2(y, fps * x))
+        if curve.weighted:
+            weight = np.hypot(fps * x, y) / 3.0
+        else:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                cos = np.cos(np.radians(angle))
+                weight = np.where(cos > 1e-15, (span_t * fps / 3.0) / cos, np.inf)
+        result[f"{side}_x"] = x
+        result[f"{side}_y"] = y
+        result[f"{side}_angle"] = angle
+        result[f"{side}_weight"] = weight
+        result[f"{side}_computed"] = ~has_angle
+    return MayaTangents(**result)
+
+
+# -- span polynomials ----------------------------------------------------------
+
+
+def _span_polys(curve: MayaCurve) -> kernels.SpanPolys:
+    t, v = curve.seconds, curve.values
+    n = len(t)
+    m = max(n - 1, 0)
+    tan = curve.tangents
+    t0, t1 = t[:-1], t[1:]
+    v0, v1 = v[:-1], v[1:]
+    dt = t1 - t0
+    dv = v1 - v0
+    kinds = curve.span_kinds
+    value_coeffs = np.zeros((m, 4))
+    time_coeffs = np.tile(np.array([1.0, 0.0, 0.0]), (m, 1))
+    identity = np.ones(m, dtype=bool)
+    param_divisor = dt.copy()
+    ox, oy = tan.out_x[:-1], tan.out_y[:-1]
+    ix, iy = tan.in_x[1:], tan.in_y[1:]
+
+    if curve.weighted:
+        a0 = (ox / 3.0) / dt
+        b0 = (dt - ix / 3.0) / dt
+        p1v = v0 + oy / 3.0
+        p2v = v1 - iy / 3.0
+        a, b, p1v, p2v = _correct_regressing(a0, b0, p1v, p2v, v0, v1)
+        linear_param = (np.abs(a0 - 1.0 / 3.0) <= 1e-6) & (np.abs(b0 - 2.0 / 3.0) <= 1e-6)
+        value_coeffs = kernels.bezier_value_coeffs(v0, p1v, p2v, v1)
+        time_coeffs = kernels.bezier_time_coeffs(a, b)
+        identity = linear_param.copy()
+    else:
+        # Hermite in u = t - t0 seconds, with AnimX's operation order.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            m0 = np.where(ox != 0.0, oy / ox, 0.0)
+            m1 = np.where(ix != 0.0, iy / ix, 0.0)
+            tx0, ty0 = ox / 3.0, oy / 3.0
+            tx1, ty1 = ix / 3.0, iy / 3.0
+            eps = 2e-7
+            straight = (np.abs(dt * ty0 - dv * tx0) <= np.abs(eps * dt * ty0)) & (
+                np.abs(dt * ty1 - dv * tx1) <= np.abs(eps * dt * ty1)
+            )
+            inv_sq = 1.0 / (dt * dt)
+            d1, d2 = dt * m0, dt * m1
+            c3 = (d1 + d2 - dv - dv) * inv_sq / dt
+            c2 = (dv + dv + dv - d1 - d1 - d2) * inv_sq
+            zeros = np.zeros(m)
+            hermite = np.stack([v0, m0, c2, c3], axis=-1)
+            line = np.stack([v0, dv / dt, zeros, zeros], axis=-1)
+        value_coeffs = np.where(straight[:, None], line, hermite)
+        # The Hermite polynomial's parameter is t - t0 itself.
+        param_divisor = np.ones(m)
+
+    linear = kinds == SPAN_LINEAR
+    step = kinds == SPAN_STEP
+    stepnext = kinds == SPAN_STEPNEXT
+    special = linear | step | stepnext
+    if np.any(special):
+        zeros = np.zeros(m)
+        value_coeffs = np.where(linear[:, None], np.stack([v0, dv, zeros, zeros], axis=-1), value_coeffs)
+        value_coeffs = np.where(step[:, None], np.stack([v0, zeros, zeros, zeros], axis=-1), value_coeffs)
+        value_coeffs = np.where(stepnext[:, None], np.stack([v1, zeros, zeros, zeros], axis=-1), value_coeffs)
+        identity = identity | special
+        param_divisor = np.where(special, dt, param_divisor)
+        time_coeffs = np.where(special[:, None], np.array([1.0, 0.0, 0.0]), time_coeffs)
+    table = np.tile(np.linspace(0.0, 1.0, kernels.TABLE_INTERVALS + 1), (m, 1))
+    if np.any(~identity):
+        table[~identity] = kernels.build_table(time_coeffs[~identity])
+    return kernels.SpanPolys(
+        t0=np.ascontiguousarray(t0),
+        dt=np.ascontiguousarray(param_divisor),
+        time_coeffs=time_coeffs,
+        value_coeffs=value_coeffs,
+        identity=identity,
+        table=table,
+    )
+
+
+def _correct_regressing(
+    a0: FloatArray, b0: FloatArray, p1v: FloatArray, p2v: FloatArray, v0: FloatArray, v1: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Maya's monotonic correction of regressing handles (AnimX ``checkMonotonic``), per span."""
+    a = np.maximum(a0, 0.0)
+    b = np.minimum(b0, 1.0)
+    need = (a > 1.0) | (b < 0.0)
+    if np.any(need):
+        x1 = a.copy()
+        x2 = np.maximum(1.0 - b, 0.0)
+        x1 = np.maximum(x1, 0.0)
+        d = x1 * (x1 - 2.0 + x2) + x2 * (x2 - 2.0) + 1.0
+        fix = need & ((x1 > 1.0) | (x2 > 1.0)) & (d + _DBL_EPS > 0.0)
+        inside = fix & (x1 + _DBL_EPS < 4.0 / 3.0)
+        with np.errstate(invalid="ignore"):
+            bq = x1 - 2.0
+            cq = x1 - 1.0
+            discr = np.sqrt(np.maximum(bq * bq - 4.0 * cq * cq, 0.0))
+        root_hi = (-bq + discr) * 0.5
+        root_lo = (-bq - discr) * 0.5
+        new_x2 = np.where(
+            x2 + _DBL_EPS > root_hi, root_hi - _DBL_EPS, np.where(x2 < root_lo + _DBL_EPS, root_lo + _DBL_EPS, x2)
+        )
+        x2 = np.where(inside, new_x2, x2)
+        outside = fix & ~inside
+        x1 = np.where(outside, 4.0 / 3.0 - _DBL_EPS, x1)
+        x2 = np.where(outside, 1.0 / 3.0 - _DBL_EPS, x2)
+        a = np.where(need, x1, a)
+        b = np.where(need, 1.0 - x2, b)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        moved_a = (a != a0) & (np.abs(a0) > _DBL_EPS)
+        p1v = np.where(moved_a, v0 + (p1v - v0) * a / a0, p1v)
+        moved_b = (b != b0) & (np.abs(b0 - 1.0) > _DBL_EPS)
+        p2v = np.where(moved_b, v1 - (v1 - p2v) * (1.0 - b) / (1.0 - b0), p2v)
+    return a, b, p1v, p2v
