@@ -1,0 +1,630 @@
+"""The bridge between the packages: convert whole curves, and compare the two evaluations.
+
+* :func:`to_houdini` converts a :class:`MayaCurve` key by key with the seed's
+  formulas (SEMANTICS §5), using Houdini's default accels on non-weighted
+  curves (the exact equivalent of Maya's Hermite spans, SEMANTICS §2 case 1).
+* :func:`to_maya` converts a :class:`HoudiniChannel` back.
+* :func:`compare` evaluates both on one frame grid (every key, and 16 samples
+  per frame between keys), reports the largest difference and where it is,
+  and lists for each segment which of SEMANTICS §2's cases applies to it.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from curveview.convert import houdini_to_maya, maya_to_houdini
+from curveview.houdini import (
+    APPROXIMATE_FUNCTIONS,
+    HoudiniChannel,
+    HoudiniKey,
+    UnevaluatedExpressionWarning,
+    default_accel,
+)
+from curveview.maya import (
+    RECONSTRUCTED_TYPES,
+    SPAN_CURVE,
+    SPAN_KIND_NAMES,
+    SPAN_LINEAR,
+    SPAN_STEP,
+    SPAN_STEPNEXT,
+    MayaCurve,
+    MayaKey,
+)
+
+FloatArray = NDArray[np.float64]
+
+#: Largest angle magnitude (degrees) converted to a finite slope; a vertical tangent is
+#: converted as this angle and reported (SEMANTICS §2 case 3).
+VERTICAL_LIMIT_DEGREES = 90.0 - 1e-9
+
+_INFINITY_TO_EXTRAPOLATION = {
+    "constant": "hold",
+    "linear": "slope",
+    "cycle": "cycle",
+    "cycle_relative": "cycleoffset",
+    "oscillate": "oscillate",
+}
+_EXTRAPOLATION_TO_INFINITY = {v: k for k, v in _INFINITY_TO_EXTRAPOLATION.items()}
+_SPAN_FUNCTION = {SPAN_CURVE: "bezier()", SPAN_LINEAR: "linear()", SPAN_STEP: "constant()", SPAN_STEPNEXT: "constant()"}
+
+
+# -- Maya -> Houdini ---------------------------------------------------------------
+
+
+def to_houdini(curve: MayaCurve, non_weighted: Literal["default_accel", "seed"] = "default_accel") -> HoudiniChannel:
+    """Convert a Maya curve to a Houdini channel (SEMANTICS §5).
+
+    Parameters
+    ----------
+    curve
+        The Maya curve.  Its frame numbers are kept (the seed's convention).
+    non_weighted
+        How to give accels to a non-weighted curve: ``"default_accel"`` (exact:
+        Houdini's default one-third accels reproduce Maya's Hermite spans) or
+        ``"seed"`` (the seed's formula applied to the weight Maya writes, 1.0
+        unless given, which is what a literal converter does and is not exact).
+
+    Returns
+    -------
+    HoudiniChannel
+        One key per Maya key, with ``bezier()``, ``linear()`` or ``constant()``
+        segments; vertical tangents are converted at ±(90 - 1e-9)°.
+    """
+    n = len(curve.keys)
+    fps = curve.fps
+    tan = curve.tangents
+    seconds = curve.seconds
+    dt = np.diff(seconds) if n > 1 else np.ones(0)
+    in_len = np.concatenate([dt[:1], dt]) if n > 1 else np.ones(n)
+    out_len = np.concatenate([dt, dt[-1:]]) if n > 1 else np.ones(n)
+    in_angle = np.clip(tan.in_angle, -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES)
+    out_angle = np.clip(tan.out_angle, -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES)
+    if curve.weighted:
+        in_weight, out_weight = tan.in_weight, tan.out_weight
+        in_slope, in_accel = maya_to_houdini(in_angle, in_weight, fps)
+        out_slope, out_accel = maya_to_houdini(out_angle, out_weight, fps)
+    else:
+        in_slope = fps * np.tan(np.radians(in_angle))
+        out_slope = fps * np.tan(np.radians(out_angle))
+        if non_weighted == "seed":
+            in_w = np.array([1.0 if k.in_weight is None else k.in_weight for k in curve.keys])
+            out_w = np.array([1.0 if k.out_weight is None else k.out_weight for k in curve.keys])
+            _, in_accel = maya_to_houdini(in_angle, in_w, fps)
+            _, out_accel = maya_to_houdini(out_angle, out_w, fps)
+        elif non_weighted == "default_accel":
+            in_accel = default_accel(in_len, in_slope)
+            out_accel = default_accel(out_len, out_slope)
+        else:
+            raise ValueError(f"unknown non_weighted rule {non_weighted!r}; expected 'default_accel' or 'seed'")
+    in_slope, out_slope = np.atleast_1d(in_slope), np.atleast_1d(out_slope)
+    in_accel, out_accel = np.atleast_1d(in_accel), np.atleast_1d(out_accel)
+    kinds = curve.span_kinds
+    values = curve.values
+    keys: list[HoudiniKey] = []
+    for i, key in enumerate(curve.keys):
+        kind = int(kinds[i]) if i < n - 1 else SPAN_CURVE
+        value, in_value = key.value, None
+        previous_stepnext = i > 0 and kinds[i - 1] == SPAN_STEPNEXT
+        if kind == SPAN_STEPNEXT:
+            # constant() holding the right key's value, the left value untied (SEMANTICS §5).
+            value, in_value = float(values[i + 1]), key.value
+        if previous_stepnext and kind != SPAN_STEPNEXT:
+            in_value = None
+        keys.append(
+            HoudiniKey(
+                frame=key.frame,
+                value=value,
+                in_slope=float(in_slope[i]),
+                out_slope=float(out_slope[i]),
+                in_accel=float(in_accel[i]),
+                out_accel=float(out_accel[i]),
+                function=_SPAN_FUNCTION[kind] if i < n - 1 else "bezier()",
+                in_value=in_value if in_value is not None and in_value != value else None,
+            )
+        )
+    return HoudiniChannel(
+        keys,
+        fps=fps,
+        before=_INFINITY_TO_EXTRAPOLATION[curve.pre_infinity],
+        after=_INFINITY_TO_EXTRAPOLATION[curve.post_infinity],
+        name=curve.name,
+    )
+
+
+# -- Houdini -> Maya ---------------------------------------------------------------
+
+
+def to_maya(channel: HoudiniChannel) -> MayaCurve:
+    """Convert a Houdini channel to a Maya curve (SEMANTICS §5).
+
+    * ``bezier()`` segments become fixed tangents on a weighted curve (angle and
+      weight from the seed's formulas); a channel of only ``cubic()`` segments
+      becomes a non-weighted curve.
+    * ``linear()`` becomes linear tangents, ``constant()`` a step out-tangent.
+    * An untied value cannot be a Maya key: a ``constant()`` segment whose key
+      is untied becomes a stepnext span where that reproduces it; anything else
+      keeps the leaving value and is reported in ``metadata["warnings"]``.
+    * ``ease()`` family and unknown expressions are approximated (reported).
+
+    Returns
+    -------
+    MayaCurve
+        The curve, with ``metadata["warnings"]`` listing what could not be exact.
+    """
+    n = len(channel.keys)
+    fps = channel.fps
+    functions = channel.functions
+    notes: list[str] = []
+    bezier_like = [f for f in functions if f in ("bezier", None)]
+    weighted = bool(bezier_like) or not functions
+    if functions and all(f == "cubic" for f in functions):
+        weighted = False
+    in_acc, out_acc = channel.accels
+    in_slope = np.array([k.in_slope for k in channel.keys], dtype=np.float64)
+    out_slope = np.array([k.out_slope for k in channel.keys], dtype=np.float64)
+    in_angle, in_weight = houdini_to_maya(in_slope, in_acc, fps)
+    out_angle, out_weight = houdini_to_maya(out_slope, out_acc, fps)
+    in_angle, in_weight = np.atleast_1d(in_angle), np.atleast_1d(in_weight)
+    out_angle, out_weight = np.atleast_1d(out_angle), np.atleast_1d(out_weight)
+    seconds = channel.seconds
+    keys: list[MayaKey] = []
+    for i, hkey in enumerate(channel.keys):
+        before = functions[i - 1] if i > 0 else None
+        after = functions[i] if i < n - 1 else None
+        spec: dict[str, Any] = {"frame": hkey.frame, "value": hkey.value}
+        # The side entering the key belongs to the segment before it.
+        spec.update(_maya_side("in", before, float(in_angle[i]), float(in_weight[i]), weighted, i > 0))
+        spec.update(_maya_side("out", after, float(out_angle[i]), float(out_weight[i]), weighted, i < n - 1))
+        if after in ("ease", "easein", "easeout") or (i > 0 and before in ("ease", "easein", "easeout")):
+            if after in ("ease", "easein"):
+                spec.update(out_type="fixed", out_angle=0.0, out_weight=None)
+            if before in ("ease", "easeout"):
+                spec.update(in_type="fixed", in_angle=0.0, in_weight=None)
+            if after == "easeout" and i < n - 1:
+                chord = (channel.in_values[i + 1] - hkey.value) / (seconds[i + 1] - seconds[i])
+                spec.update(out_type="fixed", out_angle=math.degrees(math.atan2(chord, fps)), out_weight=None)
+            if before == "easein" and i > 0:
+                chord = (hkey.entering_value - channel.values[i - 1]) / (seconds[i] - seconds[i - 1])
+                spec.update(in_type="fixed", in_angle=math.degrees(math.atan2(chord, fps)), in_weight=None)
+        if hkey.in_value is not None and hkey.in_value != hkey.value:
+            if after == "constant" and i < n - 1 and channel.in_values[i + 1] == hkey.value:
+                # Houdini holds the right value after an untied jump: Maya's stepnext.
+                spec.update(value=hkey.in_value, out_type="stepnext", out_angle=None, out_weight=None)
+            else:
+                notes.append(
+                    f"key at frame {hkey.frame:g}: untied value (in {hkey.in_value:g}, out {hkey.value:g}) "
+                    "cannot be a Maya key; kept the out value"
+                )
+        if after is None and i < n - 1:
+            notes.append(
+                f"segment {i} (frame {hkey.frame:g}): expression {hkey.function!r} has no Maya equivalent; "
+                "converted as a Bezier from the stored slopes and accels"
+            )
+        if after in APPROXIMATE_FUNCTIONS:
+            notes.append(f"segment {i} (frame {hkey.frame:g}): {after}() converted approximately (reconstructed)")
+        keys.append(MayaKey(**spec))
+    return MayaCurve(
+        keys,
+        fps=fps,
+        weighted=weighted,
+        pre_infinity=_EXTRAPOLATION_TO_INFINITY[channel.before],
+        post_infinity=_EXTRAPOLATION_TO_INFINITY[channel.after],
+        name=channel.name,
+        metadata={"warnings": notes} if notes else {},
+    )
+
+
+def _maya_side(side: str, function: str | None, angle: float, weight: float, weighted: bool, has_segment: bool) -> dict[str, Any]:
+    if has_segment and function == "linear":
+        return {f"{side}_type": "linear", f"{side}_angle": None, f"{side}_weight": None}
+    if side == "out" and has_segment and function == "constant":
+        return {f"{side}_type": "step", f"{side}_angle": None, f"{side}_weight": None}
+    if function == "cubic" or not weighted:
+        return {f"{side}_type": "fixed", f"{side}_angle": angle, f"{side}_weight": None}
+    return {f"{side}_type": "fixed", f"{side}_angle": angle, f"{side}_weight": weight}
+
+
+# -- comparison --------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Reason:
+    """Why a segment is, or may be, not exact: one of SEMANTICS §2's cases.
+
+    Attributes
+    ----------
+    code
+        ``non_weighted``, ``regressing_handle``, ``vertical_tangent``,
+        ``step_span``, ``stepnext_span``, ``linear_span``, ``infinity``,
+        ``reconstructed_tangent``, ``reconstructed_function``,
+        ``unevaluated_expression``, ``untied_value``, ``tangent_mismatch``,
+        ``function_mismatch``, ``key_mismatch``.
+    message
+        One sentence for a TD: which key, which handle, which numbers.
+    exact
+        True where the case is handled exactly by curveview's conversion (e.g. a
+        step span mapped onto constant()), False where it can make the curves differ
+        or where one side rests on a reconstructed rule.
+    """
+
+    code: str
+    message: str
+    exact: bool = False
+
+
+@dataclass(frozen=True)
+class SegmentReport:
+    """The comparison of one segment (or of the pre/post-infinity range).
+
+    Attributes
+    ----------
+    index
+        Segment index (key ``index`` to key ``index + 1``); -1 for pre-infinity,
+        ``n_keys - 1`` for post-infinity.
+    start_frame, end_frame
+        Frame range compared.
+    maya_kind
+        ``curve``, ``linear``, ``step``, ``stepnext``, or the infinity mode.
+    houdini_function
+        The Houdini segment's expression, or the extrapolation mode.
+    max_abs_error
+        Largest ``|Maya - Houdini|`` on the grid (NaN where Houdini is not evaluated).
+    at_frame
+        Frame of that difference.
+    reasons
+        The cases of SEMANTICS §2 that apply.
+    """
+
+    index: int
+    start_frame: float
+    end_frame: float
+    maya_kind: str
+    houdini_function: str
+    max_abs_error: float
+    at_frame: float
+    reasons: tuple[Reason, ...] = ()
+
+    @property
+    def exact(self) -> bool:
+        """True when every reason is exact (or there is none)."""
+        return all(r.exact for r in self.reasons)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data for JSON."""
+        return {
+            "index": self.index,
+            "start_frame": self.start_frame,
+            "end_frame": self.end_frame,
+            "maya_kind": self.maya_kind,
+            "houdini_function": self.houdini_function,
+            "max_abs_error": _json_number(self.max_abs_error),
+            "at_frame": self.at_frame,
+            "reasons": [{"code": r.code, "message": r.message, "exact": r.exact} for r in self.reasons],
+        }
+
+
+@dataclass(frozen=True)
+class Report:
+    """The comparison of a Maya curve and a Houdini channel.
+
+    Attributes
+    ----------
+    name
+        The curve's name.
+    max_abs_error
+        Largest absolute difference on the grid (NaN-free segments only).
+    at_frame
+        Frame where it occurs.
+    segments
+        One :class:`SegmentReport` per segment, plus pre/post-infinity entries
+        when an infinity mode other than constant is in use.
+    frames, maya_values, houdini_values
+        The grid and both evaluations, for plotting.
+    """
+
+    name: str
+    max_abs_error: float
+    at_frame: float
+    segments: tuple[SegmentReport, ...]
+    frames: FloatArray = field(repr=False)
+    maya_values: FloatArray = field(repr=False)
+    houdini_values: FloatArray = field(repr=False)
+
+    @property
+    def reasons(self) -> tuple[Reason, ...]:
+        """Every reason of every segment."""
+        return tuple(r for s in self.segments for r in s.reasons)
+
+    def within(self, tolerance: float) -> bool:
+        """True when the largest difference is at most ``tolerance`` and no segment is unevaluated."""
+        unevaluated = any(r.code == "unevaluated_expression" for r in self.reasons)
+        return bool(self.max_abs_error <= tolerance) and not unevaluated
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data for JSON (no sample arrays)."""
+        return {
+            "name": self.name,
+            "max_abs_error": _json_number(self.max_abs_error),
+            "at_frame": self.at_frame,
+            "segments": [s.to_dict() for s in self.segments],
+        }
+
+    def format_table(self) -> str:
+        """A text table: one line per segment with its difference and reasons."""
+        lines = [
+            f"{self.name or '(unnamed)'}: largest |Maya - Houdini| = {self.max_abs_error:.3g} at frame {self.at_frame:g}",
+            f"  {'seg':>4}  {'frames':>17}  {'maya':<9} {'houdini':<12} {'max diff':>10}  {'at':>9}  reasons",
+        ]
+        for s in self.segments:
+            label = "pre" if s.index < 0 else ("post" if s.maya_kind in _INFINITY_TO_EXTRAPOLATION else str(s.index))
+            reasons = "; ".join(f"{r.code}{'' if not r.exact else ' (exact)'}: {r.message}" for r in s.reasons) or "-"
+            lines.append(
+                f"  {label:>4}  {s.start_frame:>8g}-{s.end_frame:<8g}  {s.maya_kind:<9} {s.houdini_function:<12} "
+                f"{s.max_abs_error:>10.3g}  {s.at_frame:>9g}  {reasons}"
+            )
+        return "\n".join(lines)
+
+
+def _json_number(x: float) -> float | None:
+    return None if not math.isfinite(x) else x
+
+
+def comparison_frames(curve: MayaCurve | HoudiniChannel, samples_per_frame: int = 16) -> FloatArray:
+    """The comparison grid over the keyed range: every key, and ``samples_per_frame`` per frame between keys."""
+    frames = curve.frames
+    if len(frames) == 0:
+        return np.zeros(0)
+    if len(frames) == 1:
+        return frames.copy()
+    return _span_grid(frames, samples_per_frame)
+
+
+def _span_grid(frames: FloatArray, samples_per_frame: int) -> FloatArray:
+    lengths = np.diff(frames)
+    counts = np.maximum(np.ceil(lengths * samples_per_frame).astype(np.int64), 1)
+    span = np.repeat(np.arange(len(lengths)), counts)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    local = np.arange(span.size) - np.repeat(starts, counts)
+    grid = frames[span] + lengths[span] * (local / counts[span])
+    return np.concatenate([grid, frames[-1:]])
+
+
+def compare(curve: MayaCurve, channel: HoudiniChannel, samples_per_frame: int = 16, tolerance: float = 1e-9) -> Report:
+    """Evaluate a Maya curve and a Houdini channel on one frame grid and explain the differences.
+
+    Parameters
+    ----------
+    curve
+        The Maya curve.
+    channel
+        The Houdini channel (frames numbered as the seed keeps them: the same frame numbers).
+    samples_per_frame
+        Samples per frame between keys (every key is sampled too).
+    tolerance
+        A difference above this, on a segment with no reason to explain it, is
+        reported as a tangent or key mismatch.
+
+    Returns
+    -------
+    Report
+    """
+    frames = comparison_frames(curve, samples_per_frame)
+    n = len(curve.keys)
+    t_range = float(frames[-1] - frames[0]) if n > 1 else 1.0
+    pre_frames = post_frames = np.zeros(0)
+    if curve.pre_infinity != "constant" or channel.before != "hold":
+        pre_frames = frames[0] - t_range + _span_grid(np.array([0.0, t_range]), samples_per_frame)[:-1]
+    if curve.post_infinity != "constant" or channel.after != "hold":
+        post_frames = frames[-1] + _span_grid(np.array([0.0, t_range]), samples_per_frame)[1:]
+    all_frames = np.concatenate([pre_frames, frames, post_frames])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UnevaluatedExpressionWarning)
+        maya_values = curve.evaluate(all_frames)
+        houdini_values = channel.evaluate(all_frames)
+    diff = np.abs(maya_values - houdini_values)
+
+    segments: list[SegmentReport] = []
+    keys_match = _keys_match(curve, channel)
+    if len(pre_frames):
+        mask = all_frames < frames[0]
+        segments.append(_infinity_segment(-1, all_frames, diff, mask, curve.pre_infinity, channel.before))
+    if n > 1:
+        span = np.clip(np.searchsorted(curve.frames, all_frames, side="right") - 1, 0, n - 2)
+        inside = (all_frames >= frames[0]) & (all_frames <= frames[-1])
+        for i in range(n - 1):
+            mask = inside & (span == i)
+            segments.append(_curve_segment(curve, channel, i, all_frames, diff, mask, keys_match, tolerance))
+    elif n == 1:
+        mask = all_frames == frames[0]
+        err, at = _max_at(diff, all_frames, mask)
+        segments.append(SegmentReport(0, frames[0], frames[0], "key", "key", err, at, ()))
+    if len(post_frames):
+        mask = all_frames > frames[-1]
+        segments.append(_infinity_segment(max(n - 1, 0), all_frames, diff, mask, curve.post_infinity, channel.after))
+    err, at = _max_at(diff, all_frames, np.ones(all_frames.shape, dtype=bool))
+    return Report(curve.name or channel.name, err, at, tuple(segments), all_frames, maya_values, houdini_values)
+
+
+def _max_at(diff: FloatArray, frames: FloatArray, mask: NDArray[np.bool_]) -> tuple[float, float]:
+    values = np.where(mask & np.isfinite(diff), diff, -1.0)
+    if values.size == 0 or values.max() < 0.0:
+        return (math.nan if np.any(mask) else 0.0), (float(frames[mask][0]) if np.any(mask) else math.nan)
+    i = int(np.argmax(values))
+    return float(values[i]), float(frames[i])
+
+
+def _keys_match(curve: MayaCurve, channel: HoudiniChannel) -> bool:
+    if len(curve.keys) != len(channel.keys):
+        return False
+    return bool(np.allclose(curve.frames, channel.frames, rtol=0.0, atol=1e-9))
+
+
+def _infinity_segment(index: int, frames: FloatArray, diff: FloatArray, mask: NDArray[np.bool_], maya_mode: str, houdini_mode: str) -> SegmentReport:
+    err, at = _max_at(diff, frames, mask)
+    reasons: list[Reason] = []
+    side = "pre" if index < 0 else "post"
+    expected = _INFINITY_TO_EXTRAPOLATION[maya_mode]
+    if houdini_mode != expected:
+        reasons.append(Reason("infinity", f"{side}-infinity: Maya {maya_mode} but Houdini {houdini_mode} (expected {expected})"))
+    elif maya_mode in ("cycle", "cycle_relative", "oscillate"):
+        reasons.append(
+            Reason(
+                "infinity",
+                f"{side}-infinity {maya_mode} -> {houdini_mode}: Houdini's folding of time is reconstructed; "
+                "Maya also rounds the folded time to its tick (1/141120000 s)",
+            )
+        )
+    elif maya_mode == "linear":
+        reasons.append(Reason("infinity", f"{side}-infinity linear -> slope: the end tangent's slope continues", exact=True))
+    frames_masked = frames[mask]
+    return SegmentReport(
+        index,
+        float(frames_masked.min()) if frames_masked.size else math.nan,
+        float(frames_masked.max()) if frames_masked.size else math.nan,
+        maya_mode,
+        houdini_mode,
+        err,
+        at,
+        tuple(reasons),
+    )
+
+
+def _rel_diff(a: float, b: float) -> float:
+    return abs(a - b) / max(1.0, abs(a), abs(b))
+
+
+def _curve_segment(
+    curve: MayaCurve,
+    channel: HoudiniChannel,
+    i: int,
+    frames: FloatArray,
+    diff: FloatArray,
+    mask: NDArray[np.bool_],
+    keys_match: bool,
+    tolerance: float,
+) -> SegmentReport:
+    err, at = _max_at(diff, frames, mask)
+    kind = int(curve.span_kinds[i])
+    left, right = curve.keys[i], curve.keys[i + 1]
+    where = f"frames {left.frame:g}-{right.frame:g}"
+    reasons: list[Reason] = []
+    hfunc = channel.keys[i].function if keys_match else "?"
+    hname = channel.functions[i] if keys_match else None
+    tan = curve.tangents
+
+    if kind == SPAN_STEP:
+        reasons.append(Reason("step_span", f"{where}: Maya step span -> Houdini constant()", exact=True))
+    elif kind == SPAN_STEPNEXT:
+        reasons.append(
+            Reason(
+                "stepnext_span",
+                f"{where}: Maya stepnext holds the right value on ({left.frame:g}, {right.frame:g}]; Houdini's constant() "
+                f"with an untied value jumps at the key itself, so at frame {left.frame:g} Maya gives {left.value:g} "
+                f"and Houdini {right.value:g}",
+            )
+        )
+    elif kind == SPAN_LINEAR:
+        reasons.append(Reason("linear_span", f"{where}: Maya linear span -> Houdini linear()", exact=True))
+    else:
+        if curve.regressing[i]:
+            a, b = curve.handle_normalised_times()
+            parts = []
+            if a[i] > 1.0:
+                parts.append(f"out-handle of the key at frame {left.frame:g} reaches {a[i]:.3g} of the span")
+            if b[i] < 0.0:
+                parts.append(f"in-handle of the key at frame {right.frame:g} reaches {1 - b[i]:.3g} of the span")
+            reasons.append(
+                Reason(
+                    "regressing_handle",
+                    f"{where}: handles regress ({'; '.join(parts)}); Maya shortens them, Houdini's own correction is "
+                    "undocumented and curveview assumes Maya's (reconstructed)",
+                )
+            )
+        for side, index, key in (("out", i, left), ("in", i + 1, right)):
+            angle = float(getattr(tan, f"{side}_angle")[index])
+            if abs(angle) >= VERTICAL_LIMIT_DEGREES:
+                reasons.append(
+                    Reason(
+                        "vertical_tangent",
+                        f"{where}: {side} tangent of the key at frame {key.frame:g} is vertical ({angle:g}°): no finite "
+                        f"Houdini slope; converted at ±{VERTICAL_LIMIT_DEGREES}°",
+                    )
+                )
+        for side, key in (("out", left), ("in", right)):
+            tangent_type = getattr(key, f"{side}_type")
+            if tangent_type in RECONSTRUCTED_TYPES and getattr(key, f"{side}_angle") is None:
+                reasons.append(
+                    Reason(
+                        "reconstructed_tangent",
+                        f"{where}: {side} tangent of the key at frame {key.frame:g} is {tangent_type}, whose rule is "
+                        "reconstructed (no public ground truth)",
+                    )
+                )
+    if not keys_match:
+        reasons.append(
+            Reason("key_mismatch", f"{where}: the channel's keys ({len(channel.keys)}) are not at the curve's key frames ({len(curve.keys)})")
+        )
+        return SegmentReport(i, left.frame, right.frame, SPAN_KIND_NAMES[kind], hfunc, err, at, tuple(reasons))
+
+    hleft, hright = channel.keys[i], channel.keys[i + 1]
+    if hname is None:
+        reasons.append(Reason("unevaluated_expression", f"{where}: Houdini expression {hleft.function!r} is not evaluated (drawn as a gap)"))
+    elif hname in APPROXIMATE_FUNCTIONS:
+        reasons.append(Reason("reconstructed_function", f"{where}: Houdini {hname}() is reconstructed and drawn as an approximation"))
+    expected = _SPAN_FUNCTION[kind].rstrip("()")
+    if hname is not None and hname != expected and not (kind == SPAN_CURVE and hname == "cubic" and not curve.weighted):
+        reasons.append(Reason("function_mismatch", f"{where}: Maya {SPAN_KIND_NAMES[kind]} span but Houdini {hname}() (expected {expected}())"))
+    if hleft.in_value is not None and hleft.in_value != hleft.value and not (i > 0 and curve.span_kinds[i - 1] == SPAN_STEPNEXT) and kind != SPAN_STEPNEXT:
+        reasons.append(Reason("untied_value", f"{where}: the Houdini key at frame {hleft.frame:g} is untied (in {hleft.in_value:g}, out {hleft.value:g})"))
+
+    if kind == SPAN_CURVE and hname in ("bezier", "cubic"):
+        in_acc, out_acc = channel.accels
+        fps = curve.fps
+        dt = (right.frame - left.frame) / fps
+        for side, index, hkey, acc in (("out", i, hleft, out_acc), ("in", i + 1, hright, in_acc)):
+            slope = getattr(hkey, f"{side}_slope")
+            angle = float(np.clip(getattr(tan, f"{side}_angle")[index], -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES))
+            weight = float(getattr(tan, f"{side}_weight")[index])
+            want_slope = fps * math.tan(math.radians(angle))
+            key_frame = (left if side == "out" else right).frame
+            if curve.weighted:
+                want_slope, want_accel = maya_to_houdini(angle, weight, fps)
+            else:
+                want_accel = float(default_accel(dt, want_slope))
+            got_accel = float(acc[index])
+            if _rel_diff(slope, want_slope) > 1e-9:
+                reasons.append(
+                    Reason(
+                        "tangent_mismatch",
+                        f"{where}: {side} slope of the key at frame {key_frame:g} is {slope:.6g}/s; the seed gives "
+                        f"fps·tan({angle:.6g}°) = {want_slope:.6g}/s",
+                    )
+                )
+            if hname == "bezier" and _rel_diff(got_accel, float(want_accel)) > 1e-9:
+                if curve.weighted:
+                    reasons.append(
+                        Reason(
+                            "tangent_mismatch",
+                            f"{where}: {side} accel of the key at frame {key_frame:g} is {got_accel:.6g}; the seed gives "
+                            f"{float(want_accel):.6g} from weight {weight:.6g}",
+                        )
+                    )
+                else:
+                    reasons.append(
+                        Reason(
+                            "non_weighted",
+                            f"{where}: the Maya curve is non-weighted (a Hermite span; weights unused) but the {side} accel "
+                            f"of the key at frame {key_frame:g} is {got_accel:.6g}, not Houdini's default "
+                            f"(L/3)·sqrt(1+S²) = {float(want_accel):.6g} that reproduces it",
+                        )
+                    )
+    if err > tolerance and not any(not r.exact for r in reasons):
+        reasons.append(Reason("key_mismatch", f"{where}: values differ by {err:.3g} at frame {at:g} with no tangent difference found; check the key values"))
+    return SegmentReport(i, left.frame, right.frame, SPAN_KIND_NAMES[kind], hfunc, err, at, tuple(reasons))
