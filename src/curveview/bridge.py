@@ -280,6 +280,8 @@ class SegmentReport:
         Frame of that difference.
     reasons
         The cases of SEMANTICS §2 that apply.
+    part
+        ``"segment"``, ``"pre"`` (pre-infinity) or ``"post"`` (post-infinity).
     """
 
     index: int
@@ -290,6 +292,7 @@ class SegmentReport:
     max_abs_error: float
     at_frame: float
     reasons: tuple[Reason, ...] = ()
+    part: str = "segment"
 
     @property
     def exact(self) -> bool:
@@ -300,6 +303,7 @@ class SegmentReport:
         """Plain data for JSON."""
         return {
             "index": self.index,
+            "part": self.part,
             "start_frame": self.start_frame,
             "end_frame": self.end_frame,
             "maya_kind": self.maya_kind,
@@ -363,7 +367,7 @@ class Report:
             f"  {'seg':>4}  {'frames':>17}  {'maya':<9} {'houdini':<12} {'max diff':>10}  {'at':>9}  reasons",
         ]
         for s in self.segments:
-            label = "pre" if s.index < 0 else ("post" if s.maya_kind in _INFINITY_TO_EXTRAPOLATION else str(s.index))
+            label = str(s.index) if s.part == "segment" else s.part
             reasons = "; ".join(f"{r.code}{'' if not r.exact else ' (exact)'}: {r.message}" for r in s.reasons) or "-"
             lines.append(
                 f"  {label:>4}  {s.start_frame:>8g}-{s.end_frame:<8g}  {s.maya_kind:<9} {s.houdini_function:<12} "
@@ -493,6 +497,7 @@ def _infinity_segment(index: int, frames: FloatArray, diff: FloatArray, mask: ND
         err,
         at,
         tuple(reasons),
+        part=side,
     )
 
 
