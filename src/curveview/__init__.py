@@ -11,7 +11,15 @@ The public API, for scripts and the other parts of curveview::
 This package imports no Qt; the window lives in :mod:`curveview.gui`.
 """
 
-from curveview.bridge import Reason, Report, SegmentReport, compare, comparison_frames, to_houdini, to_maya
+from curveview.bridge import (
+    Reason,
+    Report,
+    SegmentReport,
+    compare,
+    comparison_frames,
+    to_houdini,
+    to_maya,
+)
 from curveview.convert import accel_from_ratio, houdini_to_maya, maya_to_houdini, ratio_from_accel
 from curveview.document import Document, FormatError
 from curveview.formats import load, save

@@ -35,7 +35,9 @@ def optional_length(value: Any, what: str) -> float | None:
     return number
 
 
-def choice(value: Any, allowed: Iterable[str], what: str, aliases: dict[str, str] | None = None) -> str:
+def choice(
+    value: Any, allowed: Iterable[str], what: str, aliases: dict[str, str] | None = None
+) -> str:
     """Return ``value`` if it is one of ``allowed`` (after ``aliases``), else raise ``ValueError``."""
     allowed = tuple(allowed)
     if isinstance(value, str):

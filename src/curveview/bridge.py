@@ -52,13 +52,20 @@ _INFINITY_TO_EXTRAPOLATION = {
     "oscillate": "oscillate",
 }
 _EXTRAPOLATION_TO_INFINITY = {v: k for k, v in _INFINITY_TO_EXTRAPOLATION.items()}
-_SPAN_FUNCTION = {SPAN_CURVE: "bezier()", SPAN_LINEAR: "linear()", SPAN_STEP: "constant()", SPAN_STEPNEXT: "constant()"}
+_SPAN_FUNCTION = {
+    SPAN_CURVE: "bezier()",
+    SPAN_LINEAR: "linear()",
+    SPAN_STEP: "constant()",
+    SPAN_STEPNEXT: "constant()",
+}
 
 
 # -- Maya -> Houdini ---------------------------------------------------------------
 
 
-def to_houdini(curve: MayaCurve, non_weighted: Literal["default_accel", "seed"] = "default_accel") -> HoudiniChannel:
+def to_houdini(
+    curve: MayaCurve, non_weighted: Literal["default_accel", "seed"] = "default_accel"
+) -> HoudiniChannel:
     """Convert a Maya curve to a Houdini channel (SEMANTICS §5).
 
     Parameters
@@ -102,7 +109,9 @@ def to_houdini(curve: MayaCurve, non_weighted: Literal["default_accel", "seed"] 
             in_accel = default_accel(in_len, in_slope)
             out_accel = default_accel(out_len, out_slope)
         else:
-            raise ValueError(f"unknown non_weighted rule {non_weighted!r}; expected 'default_accel' or 'seed'")
+            raise ValueError(
+                f"unknown non_weighted rule {non_weighted!r}; expected 'default_accel' or 'seed'"
+            )
     in_slope, out_slope = np.atleast_1d(in_slope), np.atleast_1d(out_slope)
     in_accel, out_accel = np.atleast_1d(in_accel), np.atleast_1d(out_accel)
     kinds = curve.span_kinds
@@ -180,23 +189,39 @@ def to_maya(channel: HoudiniChannel) -> MayaCurve:
         after = functions[i] if i < n - 1 else None
         spec: dict[str, Any] = {"frame": hkey.frame, "value": hkey.value}
         # The side entering the key belongs to the segment before it.
-        spec.update(_maya_side("in", before, float(in_angle[i]), float(in_weight[i]), weighted, i > 0))
-        spec.update(_maya_side("out", after, float(out_angle[i]), float(out_weight[i]), weighted, i < n - 1))
-        if after in ("ease", "easein", "easeout") or (i > 0 and before in ("ease", "easein", "easeout")):
+        spec.update(
+            _maya_side("in", before, float(in_angle[i]), float(in_weight[i]), weighted, i > 0)
+        )
+        spec.update(
+            _maya_side("out", after, float(out_angle[i]), float(out_weight[i]), weighted, i < n - 1)
+        )
+        if after in ("ease", "easein", "easeout") or (
+            i > 0 and before in ("ease", "easein", "easeout")
+        ):
             if after in ("ease", "easein"):
                 spec.update(out_type="fixed", out_angle=0.0, out_weight=None)
             if before in ("ease", "easeout"):
                 spec.update(in_type="fixed", in_angle=0.0, in_weight=None)
             if after == "easeout" and i < n - 1:
                 chord = (channel.in_values[i + 1] - hkey.value) / (seconds[i + 1] - seconds[i])
-                spec.update(out_type="fixed", out_angle=math.degrees(math.atan2(chord, fps)), out_weight=None)
+                spec.update(
+                    out_type="fixed",
+                    out_angle=math.degrees(math.atan2(chord, fps)),
+                    out_weight=None,
+                )
             if before == "easein" and i > 0:
-                chord = (hkey.entering_value - channel.values[i - 1]) / (seconds[i] - seconds[i - 1])
-                spec.update(in_type="fixed", in_angle=math.degrees(math.atan2(chord, fps)), in_weight=None)
+                chord = (hkey.entering_value - channel.values[i - 1]) / (
+                    seconds[i] - seconds[i - 1]
+                )
+                spec.update(
+                    in_type="fixed", in_angle=math.degrees(math.atan2(chord, fps)), in_weight=None
+                )
         if hkey.in_value is not None and hkey.in_value != hkey.value:
             if after == "constant" and i < n - 1 and channel.in_values[i + 1] == hkey.value:
                 # Houdini holds the right value after an untied jump: Maya's stepnext.
-                spec.update(value=hkey.in_value, out_type="stepnext", out_angle=None, out_weight=None)
+                spec.update(
+                    value=hkey.in_value, out_type="stepnext", out_angle=None, out_weight=None
+                )
             else:
                 notes.append(
                     f"key at frame {hkey.frame:g}: untied value (in {hkey.in_value:g}, out {hkey.value:g}) "
@@ -208,7 +233,9 @@ def to_maya(channel: HoudiniChannel) -> MayaCurve:
                 "converted as a Bezier from the stored slopes and accels"
             )
         if after in APPROXIMATE_FUNCTIONS:
-            notes.append(f"segment {i} (frame {hkey.frame:g}): {after}() converted approximately (reconstructed)")
+            notes.append(
+                f"segment {i} (frame {hkey.frame:g}): {after}() converted approximately (reconstructed)"
+            )
         keys.append(MayaKey(**spec))
     return MayaCurve(
         keys,
@@ -221,7 +248,9 @@ def to_maya(channel: HoudiniChannel) -> MayaCurve:
     )
 
 
-def _maya_side(side: str, function: str | None, angle: float, weight: float, weighted: bool, has_segment: bool) -> dict[str, Any]:
+def _maya_side(
+    side: str, function: str | None, angle: float, weight: float, weighted: bool, has_segment: bool
+) -> dict[str, Any]:
     if has_segment and function == "linear":
         return {f"{side}_type": "linear", f"{side}_angle": None, f"{side}_weight": None}
     if side == "out" and has_segment and function == "constant":
@@ -310,7 +339,9 @@ class SegmentReport:
             "houdini_function": self.houdini_function,
             "max_abs_error": _json_number(self.max_abs_error),
             "at_frame": self.at_frame,
-            "reasons": [{"code": r.code, "message": r.message, "exact": r.exact} for r in self.reasons],
+            "reasons": [
+                {"code": r.code, "message": r.message, "exact": r.exact} for r in self.reasons
+            ],
         }
 
 
@@ -368,7 +399,12 @@ class Report:
         ]
         for s in self.segments:
             label = str(s.index) if s.part == "segment" else s.part
-            reasons = "; ".join(f"{r.code}{'' if not r.exact else ' (exact)'}: {r.message}" for r in s.reasons) or "-"
+            reasons = (
+                "; ".join(
+                    f"{r.code}{'' if not r.exact else ' (exact)'}: {r.message}" for r in s.reasons
+                )
+                or "-"
+            )
             lines.append(
                 f"  {label:>4}  {s.start_frame:>8g}-{s.end_frame:<8g}  {s.maya_kind:<9} {s.houdini_function:<12} "
                 f"{s.max_abs_error:>10.3g}  {s.at_frame:>9g}  {reasons}"
@@ -400,7 +436,9 @@ def _span_grid(frames: FloatArray, samples_per_frame: int) -> FloatArray:
     return np.concatenate([grid, frames[-1:]])
 
 
-def compare(curve: MayaCurve, channel: HoudiniChannel, samples_per_frame: int = 16, tolerance: float = 1e-9) -> Report:
+def compare(
+    curve: MayaCurve, channel: HoudiniChannel, samples_per_frame: int = 16, tolerance: float = 1e-9
+) -> Report:
     """Evaluate a Maya curve and a Houdini channel on one frame grid and explain the differences.
 
     Parameters
@@ -424,7 +462,9 @@ def compare(curve: MayaCurve, channel: HoudiniChannel, samples_per_frame: int = 
     t_range = float(frames[-1] - frames[0]) if n > 1 else 1.0
     pre_frames = post_frames = np.zeros(0)
     if curve.pre_infinity != "constant" or channel.before != "hold":
-        pre_frames = frames[0] - t_range + _span_grid(np.array([0.0, t_range]), samples_per_frame)[:-1]
+        pre_frames = (
+            frames[0] - t_range + _span_grid(np.array([0.0, t_range]), samples_per_frame)[:-1]
+        )
     if curve.post_infinity != "constant" or channel.after != "hold":
         post_frames = frames[-1] + _span_grid(np.array([0.0, t_range]), samples_per_frame)[1:]
     all_frames = np.concatenate([pre_frames, frames, post_frames])
@@ -438,28 +478,46 @@ def compare(curve: MayaCurve, channel: HoudiniChannel, samples_per_frame: int = 
     keys_match = _keys_match(curve, channel)
     if len(pre_frames):
         mask = all_frames < frames[0]
-        segments.append(_infinity_segment(-1, all_frames, diff, mask, curve.pre_infinity, channel.before))
+        segments.append(
+            _infinity_segment(-1, all_frames, diff, mask, curve.pre_infinity, channel.before)
+        )
     if n > 1:
         span = np.clip(np.searchsorted(curve.frames, all_frames, side="right") - 1, 0, n - 2)
         inside = (all_frames >= frames[0]) & (all_frames <= frames[-1])
         for i in range(n - 1):
             mask = inside & (span == i)
-            segments.append(_curve_segment(curve, channel, i, all_frames, diff, mask, keys_match, tolerance))
+            segments.append(
+                _curve_segment(curve, channel, i, all_frames, diff, mask, keys_match, tolerance)
+            )
     elif n == 1:
         mask = all_frames == frames[0]
         err, at = _max_at(diff, all_frames, mask)
         segments.append(SegmentReport(0, frames[0], frames[0], "key", "key", err, at, ()))
     if len(post_frames):
         mask = all_frames > frames[-1]
-        segments.append(_infinity_segment(max(n - 1, 0), all_frames, diff, mask, curve.post_infinity, channel.after))
+        segments.append(
+            _infinity_segment(
+                max(n - 1, 0), all_frames, diff, mask, curve.post_infinity, channel.after
+            )
+        )
     err, at = _max_at(diff, all_frames, np.ones(all_frames.shape, dtype=bool))
-    return Report(curve.name or channel.name, err, at, tuple(segments), all_frames, maya_values, houdini_values)
+    return Report(
+        curve.name or channel.name,
+        err,
+        at,
+        tuple(segments),
+        all_frames,
+        maya_values,
+        houdini_values,
+    )
 
 
 def _max_at(diff: FloatArray, frames: FloatArray, mask: NDArray[np.bool_]) -> tuple[float, float]:
     values = np.where(mask & np.isfinite(diff), diff, -1.0)
     if values.size == 0 or values.max() < 0.0:
-        return (math.nan if np.any(mask) else 0.0), (float(frames[mask][0]) if np.any(mask) else math.nan)
+        return (math.nan if np.any(mask) else 0.0), (
+            float(frames[mask][0]) if np.any(mask) else math.nan
+        )
     i = int(np.argmax(values))
     return float(values[i]), float(frames[i])
 
@@ -470,13 +528,25 @@ def _keys_match(curve: MayaCurve, channel: HoudiniChannel) -> bool:
     return bool(np.allclose(curve.frames, channel.frames, rtol=0.0, atol=1e-9))
 
 
-def _infinity_segment(index: int, frames: FloatArray, diff: FloatArray, mask: NDArray[np.bool_], maya_mode: str, houdini_mode: str) -> SegmentReport:
+def _infinity_segment(
+    index: int,
+    frames: FloatArray,
+    diff: FloatArray,
+    mask: NDArray[np.bool_],
+    maya_mode: str,
+    houdini_mode: str,
+) -> SegmentReport:
     err, at = _max_at(diff, frames, mask)
     reasons: list[Reason] = []
     side = "pre" if index < 0 else "post"
     expected = _INFINITY_TO_EXTRAPOLATION[maya_mode]
     if houdini_mode != expected:
-        reasons.append(Reason("infinity", f"{side}-infinity: Maya {maya_mode} but Houdini {houdini_mode} (expected {expected})"))
+        reasons.append(
+            Reason(
+                "infinity",
+                f"{side}-infinity: Maya {maya_mode} but Houdini {houdini_mode} (expected {expected})",
+            )
+        )
     elif maya_mode in ("cycle", "cycle_relative", "oscillate"):
         reasons.append(
             Reason(
@@ -486,7 +556,13 @@ def _infinity_segment(index: int, frames: FloatArray, diff: FloatArray, mask: ND
             )
         )
     elif maya_mode == "linear":
-        reasons.append(Reason("infinity", f"{side}-infinity linear -> slope: the end tangent's slope continues", exact=True))
+        reasons.append(
+            Reason(
+                "infinity",
+                f"{side}-infinity linear -> slope: the end tangent's slope continues",
+                exact=True,
+            )
+        )
     frames_masked = frames[mask]
     return SegmentReport(
         index,
@@ -525,7 +601,9 @@ def _curve_segment(
     tan = curve.tangents
 
     if kind == SPAN_STEP:
-        reasons.append(Reason("step_span", f"{where}: Maya step span -> Houdini constant()", exact=True))
+        reasons.append(
+            Reason("step_span", f"{where}: Maya step span -> Houdini constant()", exact=True)
+        )
     elif kind == SPAN_STEPNEXT:
         reasons.append(
             Reason(
@@ -536,15 +614,21 @@ def _curve_segment(
             )
         )
     elif kind == SPAN_LINEAR:
-        reasons.append(Reason("linear_span", f"{where}: Maya linear span -> Houdini linear()", exact=True))
+        reasons.append(
+            Reason("linear_span", f"{where}: Maya linear span -> Houdini linear()", exact=True)
+        )
     else:
         if curve.regressing[i]:
             a, b = curve.handle_normalised_times()
             parts = []
             if a[i] > 1.0:
-                parts.append(f"out-handle of the key at frame {left.frame:g} reaches {a[i]:.3g} of the span")
+                parts.append(
+                    f"out-handle of the key at frame {left.frame:g} reaches {a[i]:.3g} of the span"
+                )
             if b[i] < 0.0:
-                parts.append(f"in-handle of the key at frame {right.frame:g} reaches {1 - b[i]:.3g} of the span")
+                parts.append(
+                    f"in-handle of the key at frame {right.frame:g} reaches {1 - b[i]:.3g} of the span"
+                )
             reasons.append(
                 Reason(
                     "regressing_handle",
@@ -574,20 +658,54 @@ def _curve_segment(
                 )
     if not keys_match:
         reasons.append(
-            Reason("key_mismatch", f"{where}: the channel's keys ({len(channel.keys)}) are not at the curve's key frames ({len(curve.keys)})")
+            Reason(
+                "key_mismatch",
+                f"{where}: the channel's keys ({len(channel.keys)}) are not at the curve's key frames ({len(curve.keys)})",
+            )
         )
-        return SegmentReport(i, left.frame, right.frame, SPAN_KIND_NAMES[kind], hfunc, err, at, tuple(reasons))
+        return SegmentReport(
+            i, left.frame, right.frame, SPAN_KIND_NAMES[kind], hfunc, err, at, tuple(reasons)
+        )
 
     hleft, hright = channel.keys[i], channel.keys[i + 1]
     if hname is None:
-        reasons.append(Reason("unevaluated_expression", f"{where}: Houdini expression {hleft.function!r} is not evaluated (drawn as a gap)"))
+        reasons.append(
+            Reason(
+                "unevaluated_expression",
+                f"{where}: Houdini expression {hleft.function!r} is not evaluated (drawn as a gap)",
+            )
+        )
     elif hname in APPROXIMATE_FUNCTIONS:
-        reasons.append(Reason("reconstructed_function", f"{where}: Houdini {hname}() is reconstructed and drawn as an approximation"))
+        reasons.append(
+            Reason(
+                "reconstructed_function",
+                f"{where}: Houdini {hname}() is reconstructed and drawn as an approximation",
+            )
+        )
     expected = _SPAN_FUNCTION[kind].rstrip("()")
-    if hname is not None and hname != expected and not (kind == SPAN_CURVE and hname == "cubic" and not curve.weighted):
-        reasons.append(Reason("function_mismatch", f"{where}: Maya {SPAN_KIND_NAMES[kind]} span but Houdini {hname}() (expected {expected}())"))
-    if hleft.in_value is not None and hleft.in_value != hleft.value and not (i > 0 and curve.span_kinds[i - 1] == SPAN_STEPNEXT) and kind != SPAN_STEPNEXT:
-        reasons.append(Reason("untied_value", f"{where}: the Houdini key at frame {hleft.frame:g} is untied (in {hleft.in_value:g}, out {hleft.value:g})"))
+    if (
+        hname is not None
+        and hname != expected
+        and not (kind == SPAN_CURVE and hname == "cubic" and not curve.weighted)
+    ):
+        reasons.append(
+            Reason(
+                "function_mismatch",
+                f"{where}: Maya {SPAN_KIND_NAMES[kind]} span but Houdini {hname}() (expected {expected}())",
+            )
+        )
+    if (
+        hleft.in_value is not None
+        and hleft.in_value != hleft.value
+        and not (i > 0 and curve.span_kinds[i - 1] == SPAN_STEPNEXT)
+        and kind != SPAN_STEPNEXT
+    ):
+        reasons.append(
+            Reason(
+                "untied_value",
+                f"{where}: the Houdini key at frame {hleft.frame:g} is untied (in {hleft.in_value:g}, out {hleft.value:g})",
+            )
+        )
 
     if kind == SPAN_CURVE and hname in ("bezier", "cubic"):
         in_acc, out_acc = channel.accels
@@ -595,7 +713,13 @@ def _curve_segment(
         dt = (right.frame - left.frame) / fps
         for side, index, hkey, acc in (("out", i, hleft, out_acc), ("in", i + 1, hright, in_acc)):
             slope = getattr(hkey, f"{side}_slope")
-            angle = float(np.clip(getattr(tan, f"{side}_angle")[index], -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES))
+            angle = float(
+                np.clip(
+                    getattr(tan, f"{side}_angle")[index],
+                    -VERTICAL_LIMIT_DEGREES,
+                    VERTICAL_LIMIT_DEGREES,
+                )
+            )
             weight = float(getattr(tan, f"{side}_weight")[index])
             want_slope = fps * math.tan(math.radians(angle))
             key_frame = (left if side == "out" else right).frame
@@ -631,5 +755,12 @@ def _curve_segment(
                         )
                     )
     if err > tolerance and not any(not r.exact for r in reasons):
-        reasons.append(Reason("key_mismatch", f"{where}: values differ by {err:.3g} at frame {at:g} with no tangent difference found; check the key values"))
-    return SegmentReport(i, left.frame, right.frame, SPAN_KIND_NAMES[kind], hfunc, err, at, tuple(reasons))
+        reasons.append(
+            Reason(
+                "key_mismatch",
+                f"{where}: values differ by {err:.3g} at frame {at:g} with no tangent difference found; check the key values",
+            )
+        )
+    return SegmentReport(
+        i, left.frame, right.frame, SPAN_KIND_NAMES[kind], hfunc, err, at, tuple(reasons)
+    )

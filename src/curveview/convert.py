@@ -43,7 +43,9 @@ def _out(array: np.ndarray) -> Any:
     return array[()] if array.ndim == 0 else array
 
 
-def maya_to_houdini(angle: ArrayLike, weight: ArrayLike, fps: float, degrees: bool = True) -> tuple[Any, Any]:
+def maya_to_houdini(
+    angle: ArrayLike, weight: ArrayLike, fps: float, degrees: bool = True
+) -> tuple[Any, Any]:
     """Convert a Maya tangent (angle, weight) to a Houdini tangent (slope, accel).
 
     Parameters
@@ -78,10 +80,9 @@ def maya_to_houdini(angle: ArrayLike, weight: ArrayLike, fps: float, degrees: bo
     angle_array = _as_array("angle", angle)
     weight_array = _as_array("weight", weight)
     _check_length("weight", weight_array)
+    vertical_array = np.abs(angle_array) >= (90.0 if degrees else np.pi / 2.0)
     radians = np.radians(angle_array) if degrees else angle_array
-    angle_array, weight_array = np.broadcast_arrays(radians, weight_array)
-    cos = np.cos(angle_array)
-    vertical = np.abs(cos) < 1e-15
+    angle_array, weight_array, vertical = np.broadcast_arrays(radians, weight_array, vertical_array)
     slope = np.where(vertical, np.copysign(np.inf, np.sin(angle_array)), rate * np.tan(angle_array))
     with np.errstate(over="ignore", invalid="ignore"):
         accel = np.sqrt(weight_array**2 * (slope**2 + 1.0) / (rate**2 + slope**2))
@@ -89,7 +90,9 @@ def maya_to_houdini(angle: ArrayLike, weight: ArrayLike, fps: float, degrees: bo
     return _out(np.asarray(slope)), _out(np.asarray(accel))
 
 
-def houdini_to_maya(slope: ArrayLike, accel: ArrayLike, fps: float, degrees: bool = True) -> tuple[Any, Any]:
+def houdini_to_maya(
+    slope: ArrayLike, accel: ArrayLike, fps: float, degrees: bool = True
+) -> tuple[Any, Any]:
     """Convert a Houdini tangent (slope, accel) to a Maya tangent (angle, weight).
 
     Parameters

@@ -31,8 +31,26 @@ def demo_curves() -> list[MayaCurve]:
     """The demo's curves: ``demo.weighted`` and ``demo.nonweighted``."""
     weighted = MayaCurve(
         [
-            MayaKey(1, 0.0, "fixed", "fixed", in_angle=0.0, in_weight=4.0, out_angle=35.0, out_weight=5.0),
-            MayaKey(13, 6.0, "fixed", "fixed", in_angle=-10.0, in_weight=3.0, out_angle=20.0, out_weight=9.0),
+            MayaKey(
+                1,
+                0.0,
+                "fixed",
+                "fixed",
+                in_angle=0.0,
+                in_weight=4.0,
+                out_angle=35.0,
+                out_weight=5.0,
+            ),
+            MayaKey(
+                13,
+                6.0,
+                "fixed",
+                "fixed",
+                in_angle=-10.0,
+                in_weight=3.0,
+                out_angle=20.0,
+                out_weight=9.0,
+            ),
             MayaKey(19, 2.0, "fixed", "step", in_angle=-40.0, in_weight=2.5),
             MayaKey(25, 4.5, "flat", "stepnext"),
             MayaKey(31, 1.0, "flat", "linear"),

@@ -31,7 +31,9 @@ class FormatError(Exception):
     the one line the CLI prints.
     """
 
-    def __init__(self, path: str | Path, message: str, line: int | None = None, offset: int | None = None):
+    def __init__(
+        self, path: str | Path, message: str, line: int | None = None, offset: int | None = None
+    ):
         self.path = str(path)
         self.message = message
         self.line = line

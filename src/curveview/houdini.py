@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import re
 import warnings
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -38,7 +38,12 @@ FUNCTIONS: tuple[str, ...] = ("constant", "linear", "bezier", "cubic", "ease", "
 APPROXIMATE_FUNCTIONS = frozenset({"ease", "easein", "easeout"})
 #: Extrapolation modes before the first and after the last key.
 EXTRAPOLATIONS: tuple[str, ...] = ("hold", "slope", "cycle", "cycleoffset", "oscillate")
-_EXTRAPOLATION_ALIASES = {"extend": "hold", "constant": "hold", "default": "hold", "repeat": "cycle"}
+_EXTRAPOLATION_ALIASES = {
+    "extend": "hold",
+    "constant": "hold",
+    "default": "hold",
+    "repeat": "cycle",
+}
 _FUNCTION_CALL = re.compile(r"^\s*([A-Za-z_]\w*)\s*\(\s*\)\s*$")
 
 
@@ -113,7 +118,11 @@ class HoudiniKey:
 
 def default_accel(seglen: ArrayLike, slope: ArrayLike) -> Any:
     """Houdini's default accel, ``(L / 3) * sqrt(1 + S^2)``, for a segment of ``seglen`` seconds."""
-    return np.asarray(seglen, dtype=np.float64) / 3.0 * np.sqrt(1.0 + np.asarray(slope, dtype=np.float64) ** 2)
+    return (
+        np.asarray(seglen, dtype=np.float64)
+        / 3.0
+        * np.sqrt(1.0 + np.asarray(slope, dtype=np.float64) ** 2)
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,7 +151,7 @@ class HoudiniChannel:
         For fps <= 0, keys out of time order or an unknown extrapolation.
     """
 
-    keys: tuple[HoudiniKey, ...]
+    keys: Sequence[HoudiniKey]
     fps: float = 24.0
     before: str = "hold"
     after: str = "hold"
@@ -155,7 +164,9 @@ class HoudiniChannel:
         keys = tuple(self.keys) if isinstance(self.keys, Iterable) else self.keys
         for i, key in enumerate(keys):
             if not isinstance(key, HoudiniKey):
-                raise ValueError(f"channel {self.name!r}: key {i} must be a HoudiniKey, got {type(key).__name__}")
+                raise ValueError(
+                    f"channel {self.name!r}: key {i} must be a HoudiniKey, got {type(key).__name__}"
+                )
         for i in range(1, len(keys)):
             if not keys[i].frame > keys[i - 1].frame:
                 raise ValueError(
@@ -166,7 +177,9 @@ class HoudiniChannel:
         set_(self, "fps", check_fps(self.fps, f"channel {self.name!r}: fps"))
         set_(self, "default", finite(self.default, f"channel {self.name!r}: default"))
         for attr in ("before", "after"):
-            mode = choice(getattr(self, attr), EXTRAPOLATIONS, f"{attr} extrapolation", _EXTRAPOLATION_ALIASES)
+            mode = choice(
+                getattr(self, attr), EXTRAPOLATIONS, f"{attr} extrapolation", _EXTRAPOLATION_ALIASES
+            )
             set_(self, attr, mode)
 
     # -- arrays ---------------------------------------------------------------
@@ -218,8 +231,12 @@ class HoudiniChannel:
         out_len = np.concatenate([dt, [1.0]]) if n else np.zeros(0)
         in_slope = np.array([k.in_slope for k in self.keys], dtype=np.float64)
         out_slope = np.array([k.out_slope for k in self.keys], dtype=np.float64)
-        in_acc = np.array([np.nan if k.in_accel is None else k.in_accel for k in self.keys], dtype=np.float64)
-        out_acc = np.array([np.nan if k.out_accel is None else k.out_accel for k in self.keys], dtype=np.float64)
+        in_acc = np.array(
+            [np.nan if k.in_accel is None else k.in_accel for k in self.keys], dtype=np.float64
+        )
+        out_acc = np.array(
+            [np.nan if k.out_accel is None else k.out_accel for k in self.keys], dtype=np.float64
+        )
         in_acc = np.where(np.isnan(in_acc), default_accel(in_len, in_slope), in_acc)
         out_acc = np.where(np.isnan(out_acc), default_accel(out_len, out_slope), out_acc)
         return in_acc, out_acc
@@ -267,6 +284,8 @@ class HoudiniChannel:
         for message in self.warnings:
             warnings.warn(message, UnevaluatedExpressionWarning, stacklevel=2)
         t_first, t_last = self.seconds[0], self.seconds[-1]
+        if flat.size and flat.min() >= t_first and flat.max() < t_last:
+            return self._evaluate_inside(flat).reshape(shape)
         pre = flat < t_first
         post = flat > t_last
         inside = ~(pre | post)
@@ -284,9 +303,12 @@ class HoudiniChannel:
         n = len(times)
         if n == 1:
             return np.full(t.shape, self.values[0])
-        span = np.searchsorted(times, t, side="right") - 1
-        np.clip(span, 0, n - 2, out=span)
-        out = kernels.eval_spans(self._polys, span, t)
+        if kernels.is_sorted(t) and kernels.should_use_sorted(t.size, n - 1):
+            out = kernels.eval_sorted(self._polys, times, t)
+        else:
+            span = np.searchsorted(times, t, side="right") - 1
+            np.clip(span, 0, n - 2, out=span)
+            out = kernels.eval_spans(self._polys, span, t)
         # At the last key there is no segment to start: its own value.
         at_end = t >= times[-1]
         if np.any(at_end):
@@ -315,7 +337,11 @@ class HoudiniChannel:
             tau = t_last - phase if is_pre else t_first + phase
         else:
             odd = np.fmod(k, 2.0) == 1.0
-            tau = np.where(odd, t_first + phase, t_last - phase) if is_pre else np.where(odd, t_last - phase, t_first + phase)
+            tau = (
+                np.where(odd, t_first + phase, t_last - phase)
+                if is_pre
+                else np.where(odd, t_last - phase, t_first + phase)
+            )
         np.clip(tau, t_first, t_last, out=tau)
         folded = self._evaluate_inside(tau)
         if mode == "cycleoffset":
@@ -327,7 +353,7 @@ class HoudiniChannel:
 
     def replace(self, **changes: Any) -> HoudiniChannel:
         """A copy with some fields changed (keys are re-validated)."""
-        fields = {
+        fields: dict[str, Any] = {
             "keys": self.keys,
             "fps": self.fps,
             "before": self.before,
@@ -411,14 +437,4 @@ def _segment_polys(channel: HoudiniChannel) -> kernels.SpanPolys:
         time_coeffs = np.where(bez[:, None], tc, time_coeffs)
         exact_thirds = (np.abs(a - 1.0 / 3.0) <= 1e-12) & (np.abs(b - 2.0 / 3.0) <= 1e-12)
         identity = np.where(bez, exact_thirds, identity)
-    table = np.tile(np.linspace(0.0, 1.0, kernels.TABLE_INTERVALS + 1), (m, 1))
-    if np.any(~identity):
-        table[~identity] = kernels.build_table(time_coeffs[~identity])
-    return kernels.SpanPolys(
-        t0=np.ascontiguousarray(t0),
-        dt=np.ascontiguousarray(dt),
-        time_coeffs=time_coeffs,
-        value_coeffs=value_coeffs,
-        identity=identity,
-        table=table,
-    )
+    return kernels.make_polys(t0, dt, time_coeffs, value_coeffs, identity)

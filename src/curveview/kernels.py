@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 FloatArray = NDArray[np.float64]
 
 #: Number of intervals of each span's inverse-time lookup table.
-TABLE_INTERVALS = 32
+TABLE_INTERVALS = 64
 #: Samples evaluated per numpy pass (keeps arrays in the CPU cache).
 CHUNK = 32768
 _NEWTON_STEPS = 3
@@ -43,21 +43,29 @@ class SpanPolys:
         the polynomial's parameter: the span length for Bezier and linear
         spans, 1.0 for Hermite spans (whose polynomial is in seconds, as AnimX
         evaluates it).
-    time_coeffs
-        ``(n_spans, 3)``: ``A1, A2, A3`` of the normalised time polynomial.
-    value_coeffs
-        ``(n_spans, 4)``: ``C0..C3`` of the value polynomial in ``u``.
+    a1, a2, a3
+        Coefficients of the normalised time polynomial.
+    c0, c1, c2, c3
+        Coefficients of the value polynomial in ``u``.
     identity
         True where ``u = s`` (the time polynomial is the identity).
+    all_identity
+        True when no span needs a time solve.
     table
         ``(n_spans, TABLE_INTERVALS + 1)``: ``u`` at ``s = j / TABLE_INTERVALS``.
     """
 
     t0: FloatArray
     dt: FloatArray
-    time_coeffs: FloatArray
-    value_coeffs: FloatArray
+    a1: FloatArray
+    a2: FloatArray
+    a3: FloatArray
+    c0: FloatArray
+    c1: FloatArray
+    c2: FloatArray
+    c3: FloatArray
     identity: NDArray[np.bool_]
+    all_identity: bool
     table: FloatArray
 
 
@@ -77,7 +85,9 @@ def bezier_time_coeffs(a: FloatArray, b: FloatArray) -> FloatArray:
     return np.stack([3.0 * a, 3.0 * b - 6.0 * a, 3.0 * a - 3.0 * b + 1.0], axis=-1)
 
 
-def bezier_value_coeffs(v0: FloatArray, p1: FloatArray, p2: FloatArray, v1: FloatArray) -> FloatArray:
+def bezier_value_coeffs(
+    v0: FloatArray, p1: FloatArray, p2: FloatArray, v1: FloatArray
+) -> FloatArray:
     """Power-basis coefficients of the Bernstein cubic with ordinates ``v0, p1, p2, v1``."""
     return np.stack(
         [v0, 3.0 * (p1 - v0), 3.0 * (v0 - 2.0 * p1 + p2), v1 - v0 + 3.0 * (p1 - p2)],
@@ -85,10 +95,15 @@ def bezier_value_coeffs(v0: FloatArray, p1: FloatArray, p2: FloatArray, v1: Floa
     )
 
 
-def _solve_bisect(coeffs: FloatArray, s: FloatArray, steps: int = 64) -> FloatArray:
+def _solve_bisect(
+    a1: FloatArray | float,
+    a2: FloatArray | float,
+    a3: FloatArray | float,
+    s: FloatArray,
+    steps: int = 54,
+) -> FloatArray:
     lo = np.zeros_like(s)
     hi = np.ones_like(s)
-    a1, a2, a3 = coeffs[:, 0], coeffs[:, 1], coeffs[:, 2]
     for _ in range(steps):
         mid = 0.5 * (lo + hi)
         f = ((a3 * mid + a2) * mid + a1) * mid - s
@@ -98,49 +113,105 @@ def _solve_bisect(coeffs: FloatArray, s: FloatArray, steps: int = 64) -> FloatAr
     return 0.5 * (lo + hi)
 
 
-def solve_time(coeffs: FloatArray, s: FloatArray, u_guess: FloatArray) -> FloatArray:
+def newton_time(
+    a1: FloatArray | float,
+    a2: FloatArray | float,
+    a3: FloatArray | float,
+    s: FloatArray,
+    u: FloatArray,
+    newton_steps: int = _NEWTON_STEPS,
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Newton iterations on ``A1 u + A2 u^2 + A3 u^3 = s`` from ``u`` (updated in place).
+
+    Returns
+    -------
+    u, unconverged
+        The iterate, and a mask of samples whose last step was not tiny.
+        Newton converges quadratically, so after a step of size ``h`` the
+        error is about ``K h^2``: a last step of 1e-9 leaves ~1e-18.
+    """
+    f = np.empty_like(u)
+    fp = np.empty_like(u)
+    b2 = 2.0 * np.asarray(a2)
+    b3 = 3.0 * np.asarray(a3)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(newton_steps):
+            np.multiply(a3, u, out=f)
+            f += a2
+            f *= u
+            f += a1
+            f *= u
+            f -= s
+            np.multiply(b3, u, out=fp)
+            fp += b2
+            fp *= u
+            fp += a1
+            np.divide(f, fp, out=f)
+            u -= f
+            np.maximum(u, 0.0, out=u)
+            np.minimum(u, 1.0, out=u)
+        np.abs(f, out=f)
+        return u, ~(f <= 1e-9)
+
+
+def solve_time(
+    a1: FloatArray | float,
+    a2: FloatArray | float,
+    a3: FloatArray | float,
+    s: FloatArray,
+    u_guess: FloatArray,
+    newton_steps: int = _NEWTON_STEPS,
+) -> FloatArray:
     """Solve ``A1 u + A2 u^2 + A3 u^3 = s`` for ``u`` in [0, 1], element-wise.
 
     Parameters
     ----------
-    coeffs
-        ``(n, 3)`` time coefficients, one row per sample.
+    a1, a2, a3
+        Time coefficients: scalars (one span) or one per sample.
     s
         Normalised times in [0, 1].
     u_guess
-        Starting points (from the span's lookup table).
+        Starting points (from the span's lookup table); overwritten.
+    newton_steps
+        Newton iterations before the convergence check.
 
     Returns
     -------
     ndarray
-        The root in [0, 1], accurate to a few ulp.
+        The root in [0, 1], accurate to a few ulp.  Samples Newton did not
+        settle (a flat derivative, a poor start) are finished by bisection,
+        which always converges on a monotonic cubic.
     """
-    a1, a2, a3 = coeffs[:, 0], coeffs[:, 1], coeffs[:, 2]
-    u = u_guess
-    step = np.zeros_like(u)
-    for _ in range(_NEWTON_STEPS):
-        f = ((a3 * u + a2) * u + a1) * u - s
-        fp = (3.0 * a3 * u + 2.0 * a2) * u + a1
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = f / fp
-        u = np.clip(u - step, 0.0, 1.0)
-    # Samples whose last step was not tiny (flat derivative, poor start) are
-    # finished by bisection, which always converges on a monotonic cubic.
-    bad = ~(np.abs(step) <= 1e-13)
+    u, bad = newton_time(a1, a2, a3, s, u_guess, newton_steps)
     if np.any(bad):
-        u[bad] = _solve_bisect(coeffs[bad], s[bad])
+        pick = (lambda c: c[bad]) if np.ndim(a1) else (lambda c: c)
+        u[bad] = _solve_bisect(pick(a1), pick(a2), pick(a3), s[bad])
     return u
 
 
-def build_table(coeffs: FloatArray) -> FloatArray:
-    """Per-span table of ``u`` at ``s = j / TABLE_INTERVALS`` (bisection, exact to ulp)."""
-    n = coeffs.shape[0]
-    s_grid = np.linspace(0.0, 1.0, TABLE_INTERVALS + 1)
+def build_table(a1: FloatArray, a2: FloatArray, a3: FloatArray) -> FloatArray:
+    """Per-span table of ``u`` at ``s = j / TABLE_INTERVALS``, exact to a few ulp."""
+    n = a1.shape[0]
     if n == 0:
         return np.zeros((0, TABLE_INTERVALS + 1))
-    rows = np.repeat(coeffs, TABLE_INTERVALS + 1, axis=0)
-    s = np.tile(s_grid, n)
-    return _solve_bisect(rows, s).reshape(n, TABLE_INTERVALS + 1)
+    grid = np.linspace(0.0, 1.0, TABLE_INTERVALS + 1)
+    k = TABLE_INTERVALS + 1
+    s = np.tile(grid, n)
+    rows = (np.repeat(a1, k), np.repeat(a2, k), np.repeat(a3, k))
+    return solve_time(*rows, s, s.copy(), newton_steps=8).reshape(n, k)
+
+
+def _table_guess(table_rows: FloatArray, s: FloatArray) -> FloatArray:
+    pos = s * TABLE_INTERVALS
+    j = np.minimum(pos.astype(np.intp), TABLE_INTERVALS - 1)
+    frac = pos - j
+    if table_rows.ndim == 1:
+        lo = table_rows[j]
+        hi = table_rows[j + 1]
+    else:
+        lo = np.take_along_axis(table_rows, j[:, None], 1)[:, 0]
+        hi = np.take_along_axis(table_rows, j[:, None] + 1, 1)[:, 0]
+    return lo + (hi - lo) * frac
 
 
 def eval_spans(polys: SpanPolys, span: NDArray[np.intp], seconds: FloatArray) -> FloatArray:
@@ -165,20 +236,115 @@ def eval_spans(polys: SpanPolys, span: NDArray[np.intp], seconds: FloatArray) ->
         stop = min(start + CHUNK, seconds.size)
         idx = span[start:stop]
         with np.errstate(divide="ignore", invalid="ignore"):
-            s = (seconds[start:stop] - polys.t0[idx]) / polys.dt[idx]
+            s = (seconds[start:stop] - polys.t0.take(idx)) / polys.dt.take(idx)
         u = s
-        solve = ~polys.identity[idx]
-        if np.any(solve):
-            sub = idx[solve]
-            s_sub = np.clip(s[solve], 0.0, 1.0)
-            pos = s_sub * TABLE_INTERVALS
-            j = np.minimum(pos.astype(np.intp), TABLE_INTERVALS - 1)
-            frac = pos - j
-            lo = polys.table[sub, j]
-            hi = polys.table[sub, j + 1]
-            guess = lo + (hi - lo) * frac
-            u = s.copy()
-            u[solve] = solve_time(polys.time_coeffs[sub], s_sub, guess)
-        c = polys.value_coeffs[idx]
-        out[start:stop] = ((c[:, 3] * u + c[:, 2]) * u + c[:, 1]) * u + c[:, 0]
+        if not polys.all_identity:
+            solve = ~polys.identity.take(idx)
+            if np.any(solve):
+                sub = idx[solve]
+                s_sub = np.clip(s[solve], 0.0, 1.0)
+                guess = _table_guess(polys.table[sub], s_sub)
+                u = s.copy()
+                u[solve] = solve_time(
+                    polys.a1.take(sub), polys.a2.take(sub), polys.a3.take(sub), s_sub, guess
+                )
+        out[start:stop] = (
+            (polys.c3.take(idx) * u + polys.c2.take(idx)) * u + polys.c1.take(idx)
+        ) * u + polys.c0.take(idx)
     return out
+
+
+def eval_sorted(polys: SpanPolys, key_seconds: FloatArray, seconds: FloatArray) -> FloatArray:
+    """Evaluate at sorted times inside ``[key_seconds[0], key_seconds[-1]]``, one numpy pass per span.
+
+    Each span's samples are a contiguous slice, so its coefficients are
+    scalars: no gathers.  Use it when there are many samples per span.
+    """
+    out = np.empty(seconds.shape, dtype=np.float64)
+    n_spans = key_seconds.size - 1
+    bounds = np.empty(n_spans + 1, dtype=np.intp)
+    bounds[0] = 0
+    bounds[-1] = seconds.size
+    bounds[1:-1] = np.searchsorted(seconds, key_seconds[1:-1], side="left")
+    t0, dt = polys.t0, polys.dt
+    # Samples Newton did not settle, finished together by one bisection at the end.
+    retry_index: list[NDArray[np.intp]] = []
+    retry_span: list[NDArray[np.intp]] = []
+    retry_s: list[FloatArray] = []
+    for i in np.flatnonzero(bounds[1:] > bounds[:-1]):
+        lo, hi = bounds[i], bounds[i + 1]
+        s = seconds[lo:hi] - t0[i]
+        s /= dt[i]
+        if polys.identity[i]:
+            u = s
+        else:
+            np.maximum(s, 0.0, out=s)
+            np.minimum(s, 1.0, out=s)
+            u, bad = newton_time(
+                polys.a1[i], polys.a2[i], polys.a3[i], s, _table_guess(polys.table[i], s)
+            )
+            if np.any(bad):
+                where = np.flatnonzero(bad)
+                retry_index.append(where + lo)
+                retry_span.append(np.full(where.size, i, dtype=np.intp))
+                retry_s.append(s[where])
+        out[lo:hi] = _value(polys, int(i), u)
+    if retry_index:
+        index = np.concatenate(retry_index)
+        span = np.concatenate(retry_span)
+        u = _solve_bisect(polys.a1[span], polys.a2[span], polys.a3[span], np.concatenate(retry_s))
+        out[index] = ((polys.c3[span] * u + polys.c2[span]) * u + polys.c1[span]) * u + polys.c0[
+            span
+        ]
+    return out
+
+
+def _value(polys: SpanPolys, i: int, u: FloatArray) -> FloatArray:
+    value = polys.c3[i] * u
+    value += polys.c2[i]
+    value *= u
+    value += polys.c1[i]
+    value *= u
+    value += polys.c0[i]
+    return value
+
+
+def make_polys(
+    t0: FloatArray,
+    divisor: FloatArray,
+    time_coeffs: FloatArray,
+    value_coeffs: FloatArray,
+    identity: NDArray[np.bool_],
+) -> SpanPolys:
+    """Pack per-span coefficients into a :class:`SpanPolys`, building the lookup tables."""
+    m = t0.shape[0]
+    a1, a2, a3 = (np.ascontiguousarray(time_coeffs[:, j]) for j in range(3))
+    table = np.tile(np.linspace(0.0, 1.0, TABLE_INTERVALS + 1), (m, 1))
+    solve = ~identity
+    if np.any(solve):
+        table[solve] = build_table(a1[solve], a2[solve], a3[solve])
+    c0, c1, c2, c3 = (np.ascontiguousarray(value_coeffs[:, j]) for j in range(4))
+    return SpanPolys(
+        t0=np.ascontiguousarray(t0, dtype=np.float64),
+        dt=np.ascontiguousarray(divisor, dtype=np.float64),
+        a1=a1,
+        a2=a2,
+        a3=a3,
+        c0=c0,
+        c1=c1,
+        c2=c2,
+        c3=c3,
+        identity=np.ascontiguousarray(identity),
+        all_identity=bool(np.all(identity)),
+        table=table,
+    )
+
+
+def should_use_sorted(n_samples: int, n_spans: int) -> bool:
+    """Whether per-span slices beat per-sample gathers (many samples per span)."""
+    return n_spans > 0 and n_samples >= 256 * n_spans
+
+
+def is_sorted(seconds: FloatArray) -> bool:
+    """True when the samples are in non-decreasing order."""
+    return seconds.size < 2 or bool(np.all(seconds[1:] >= seconds[:-1]))

@@ -14,7 +14,7 @@ fully vectorised: :meth:`MayaCurve.evaluate` takes an array of frames.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -105,7 +105,9 @@ class MayaKey:
         for side in ("in", "out"):
             angle = optional_finite(getattr(self, f"{side}_angle"), f"{where}: {side}_angle")
             if angle is not None and abs(angle) > 90.0:
-                raise ValueError(f"{where}: {side}_angle must be within [-90, 90] degrees, got {angle!r}")
+                raise ValueError(
+                    f"{where}: {side}_angle must be within [-90, 90] degrees, got {angle!r}"
+                )
             set_(self, f"{side}_angle", angle)
             weight = optional_length(getattr(self, f"{side}_weight"), f"{where}: {side}_weight")
             set_(self, f"{side}_weight", weight)
@@ -168,7 +170,7 @@ class MayaCurve:
         For fps <= 0, keys out of time order, or an unknown infinity mode.
     """
 
-    keys: tuple[MayaKey, ...]
+    keys: Sequence[MayaKey]
     fps: float = 24.0
     weighted: bool = False
     pre_infinity: str = "constant"
@@ -181,7 +183,9 @@ class MayaCurve:
         keys = tuple(self.keys) if isinstance(self.keys, Iterable) else self.keys
         for i, key in enumerate(keys):
             if not isinstance(key, MayaKey):
-                raise ValueError(f"curve {self.name!r}: key {i} must be a MayaKey, got {type(key).__name__}")
+                raise ValueError(
+                    f"curve {self.name!r}: key {i} must be a MayaKey, got {type(key).__name__}"
+                )
         for i in range(1, len(keys)):
             if not keys[i].frame > keys[i - 1].frame:
                 raise ValueError(
@@ -192,7 +196,12 @@ class MayaCurve:
         set_(self, "fps", check_fps(self.fps, f"curve {self.name!r}: fps"))
         set_(self, "weighted", bool(self.weighted))
         for attr in ("pre_infinity", "post_infinity"):
-            mode = choice(getattr(self, attr), INFINITY_MODES, f"{attr.replace('_', ' ')} mode", _INFINITY_ALIASES)
+            mode = choice(
+                getattr(self, attr),
+                INFINITY_MODES,
+                f"{attr.replace('_', ' ')} mode",
+                _INFINITY_ALIASES,
+            )
             set_(self, attr, mode)
 
     # -- arrays ---------------------------------------------------------------
@@ -284,15 +293,17 @@ class MayaCurve:
         if n == 0:
             return np.zeros(shape)
         t_first, t_last = self.seconds[0], self.seconds[-1]
+        if flat.size == 0 or (flat.min() >= t_first and flat.max() <= t_last):
+            return self._evaluate_inside(flat).reshape(shape)
         out = np.empty(flat.shape, dtype=np.float64)
         pre = flat < t_first
         post = flat > t_last
         inside = ~(pre | post)
-        if np.all(inside):
-            out = self._evaluate_inside(flat)
-            return out.reshape(shape)
         out[inside] = self._evaluate_inside(flat[inside])
-        for mask, mode, is_pre in ((pre, self.pre_infinity, True), (post, self.post_infinity, False)):
+        for mask, mode, is_pre in (
+            (pre, self.pre_infinity, True),
+            (post, self.post_infinity, False),
+        ):
             if np.any(mask):
                 out[mask] = self._evaluate_infinity(flat[mask], mode, is_pre)
         return out.reshape(shape)
@@ -304,11 +315,18 @@ class MayaCurve:
         n = len(times)
         if n == 1:
             return np.full(t.shape, values[0])
+        if kernels.is_sorted(t) and kernels.should_use_sorted(t.size, n - 1):
+            result = kernels.eval_sorted(self._polys, times, t)
+            # At a key's time (within 1e-10 s) the key's value.
+            lo = np.searchsorted(t, times - _TIME_EPS, side="left")
+            hi = np.searchsorted(t, times + _TIME_EPS, side="right")
+            for k in np.flatnonzero(hi > lo):
+                result[lo[k] : hi[k]] = values[k]
+            return result
         # The span whose left key is at or before t.
         span = np.searchsorted(times, t, side="right") - 1
         np.clip(span, 0, n - 2, out=span)
         result = kernels.eval_spans(self._polys, span, t)
-        # At a key's time (within 1e-10 s) the key's value.
         near_left = np.abs(t - times[span]) <= _TIME_EPS
         near_right = np.abs(times[span + 1] - t) <= _TIME_EPS
         if np.any(near_left):
@@ -356,7 +374,7 @@ class MayaCurve:
 
     def replace(self, **changes: Any) -> MayaCurve:
         """A copy with some fields changed (keys are re-validated)."""
-        fields = {
+        fields: dict[str, Any] = {
             "keys": self.keys,
             "fps": self.fps,
             "weighted": self.weighted,
@@ -497,15 +515,39 @@ def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
     result: dict[str, Any] = {}
     if n == 0:
         empty = np.zeros(0)
-        return MayaTangents(empty, empty, empty, empty, empty, empty, empty, empty,
-                            np.zeros(0, bool), np.zeros(0, bool))
+        return MayaTangents(
+            empty,
+            empty,
+            empty,
+            empty,
+            empty,
+            empty,
+            empty,
+            empty,
+            np.zeros(0, bool),
+            np.zeros(0, bool),
+        )
     t = curve.seconds
     dt = np.diff(t) if n > 1 else np.ones(1)
     for side in ("in", "out"):
         x, y = _computed_directions(curve, side)
-        span_t = (np.concatenate([dt[:1], dt]) if side == "in" else np.concatenate([dt, dt[-1:]])) if n > 1 else np.ones(1)
-        angles = np.array([np.nan if getattr(k, f"{side}_angle") is None else getattr(k, f"{side}_angle") for k in curve.keys])
-        weights = np.array([np.nan if getattr(k, f"{side}_weight") is None else getattr(k, f"{side}_weight") for k in curve.keys])
+        span_t = (
+            (np.concatenate([dt[:1], dt]) if side == "in" else np.concatenate([dt, dt[-1:]]))
+            if n > 1
+            else np.ones(1)
+        )
+        angles = np.array(
+            [
+                np.nan if getattr(k, f"{side}_angle") is None else getattr(k, f"{side}_angle")
+                for k in curve.keys
+            ]
+        )
+        weights = np.array(
+            [
+                np.nan if getattr(k, f"{side}_weight") is None else getattr(k, f"{side}_weight")
+                for k in curve.keys
+            ]
+        )
         has_angle = ~np.isnan(angles)
         has_weight = ~np.isnan(weights) & curve.weighted
         theta = np.radians(np.where(has_angle, angles, 0.0))
@@ -517,7 +559,11 @@ def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
             # Angle only: the default handle, one third of the span in time.
             only_angle = has_angle & ~has_weight
             vertical = np.abs(np.cos(theta)) < 1e-15
-            y = np.where(only_angle, np.where(vertical, np.sign(theta) * span_t * fps, span_t * fps * np.tan(theta)), y)
+            y = np.where(
+                only_angle,
+                np.where(vertical, np.sign(theta) * span_t * fps, span_t * fps * np.tan(theta)),
+                y,
+            )
             x = np.where(only_angle, np.where(vertical, 0.0, span_t), x)
             # Weight only: the computed direction, scaled to the weight.
             only_weight = has_weight & ~has_angle
@@ -606,23 +652,19 @@ def _span_polys(curve: MayaCurve) -> kernels.SpanPolys:
     special = linear | step | stepnext
     if np.any(special):
         zeros = np.zeros(m)
-        value_coeffs = np.where(linear[:, None], np.stack([v0, dv, zeros, zeros], axis=-1), value_coeffs)
-        value_coeffs = np.where(step[:, None], np.stack([v0, zeros, zeros, zeros], axis=-1), value_coeffs)
-        value_coeffs = np.where(stepnext[:, None], np.stack([v1, zeros, zeros, zeros], axis=-1), value_coeffs)
+        value_coeffs = np.where(
+            linear[:, None], np.stack([v0, dv, zeros, zeros], axis=-1), value_coeffs
+        )
+        value_coeffs = np.where(
+            step[:, None], np.stack([v0, zeros, zeros, zeros], axis=-1), value_coeffs
+        )
+        value_coeffs = np.where(
+            stepnext[:, None], np.stack([v1, zeros, zeros, zeros], axis=-1), value_coeffs
+        )
         identity = identity | special
         param_divisor = np.where(special, dt, param_divisor)
         time_coeffs = np.where(special[:, None], np.array([1.0, 0.0, 0.0]), time_coeffs)
-    table = np.tile(np.linspace(0.0, 1.0, kernels.TABLE_INTERVALS + 1), (m, 1))
-    if np.any(~identity):
-        table[~identity] = kernels.build_table(time_coeffs[~identity])
-    return kernels.SpanPolys(
-        t0=np.ascontiguousarray(t0),
-        dt=np.ascontiguousarray(param_divisor),
-        time_coeffs=time_coeffs,
-        value_coeffs=value_coeffs,
-        identity=identity,
-        table=table,
-    )
+    return kernels.make_polys(t0, param_divisor, time_coeffs, value_coeffs, identity)
 
 
 def _correct_regressing(
@@ -646,7 +688,9 @@ def _correct_regressing(
         root_hi = (-bq + discr) * 0.5
         root_lo = (-bq - discr) * 0.5
         new_x2 = np.where(
-            x2 + _DBL_EPS > root_hi, root_hi - _DBL_EPS, np.where(x2 < root_lo + _DBL_EPS, root_lo + _DBL_EPS, x2)
+            x2 + _DBL_EPS > root_hi,
+            root_hi - _DBL_EPS,
+            np.where(x2 < root_lo + _DBL_EPS, root_lo + _DBL_EPS, x2),
         )
         x2 = np.where(inside, new_x2, x2)
         outside = fix & ~inside

@@ -59,7 +59,9 @@ def fps_from_maya_unit(name: str) -> float:
     match = _FPS_NAME.match(key)
     if match:
         return check_fps(float(match.group(1)))
-    raise ValueError(f"unknown Maya time unit {name!r}; expected one of {sorted(MAYA_TIME_UNITS)} or 'Nfps'")
+    raise ValueError(
+        f"unknown Maya time unit {name!r}; expected one of {sorted(MAYA_TIME_UNITS)} or 'Nfps'"
+    )
 
 
 def maya_unit_from_fps(fps: float) -> str:

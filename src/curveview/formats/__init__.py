@@ -75,7 +75,9 @@ def spec_for(path: str | Path, format: str | None = None) -> FormatSpec:
         for spec in FORMATS:
             if spec.name == format:
                 return spec
-        raise FormatError(path, f"unknown format {format!r}; expected one of {', '.join(s.name for s in FORMATS)}")
+        raise FormatError(
+            path, f"unknown format {format!r}; expected one of {', '.join(s.name for s in FORMATS)}"
+        )
     suffix = Path(path).suffix.lower()
     for spec in FORMATS:
         if suffix in spec.suffixes:
@@ -86,7 +88,7 @@ def spec_for(path: str | Path, format: str | None = None) -> FormatSpec:
 
 def _reader(spec: FormatSpec) -> Callable[[Path], Document]:
     module = spec.load_module()
-    return module.read  # type: ignore[no-any-return]
+    return module.read
 
 
 def load(path: str | Path, format: str | None = None) -> Document:
@@ -114,7 +116,14 @@ def load(path: str | Path, format: str | None = None) -> Document:
         document = _reader(spec)(file)
     except FormatError:
         raise
-    except (UnicodeDecodeError, ValueError, IndexError, KeyError, OverflowError, TypeError) as error:
+    except (
+        UnicodeDecodeError,
+        ValueError,
+        IndexError,
+        KeyError,
+        OverflowError,
+        TypeError,
+    ) as error:
         raise FormatError(file, f"cannot read as {spec.description}: {error}") from error
     except OSError as error:
         raise FormatError(file, f"cannot read: {error.strerror or error}") from error

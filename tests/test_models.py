@@ -1,0 +1,180 @@
+"""MayaKey / MayaCurve / HoudiniKey / HoudiniChannel: validation and evaluation rules."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import curveview as cv
+
+
+@pytest.mark.parametrize(
+    ("make", "fragment"),
+    [
+        (lambda: cv.MayaKey(1, 0.0, "fixed", "fixed", 10.0, -1.0), "in_weight"),
+        (lambda: cv.MayaKey(1, 0.0, out_weight=-0.1), "out_weight"),
+        (lambda: cv.MayaKey(float("nan"), 0.0), "frame"),
+        (lambda: cv.MayaKey(1, float("inf")), "value"),
+        (lambda: cv.MayaKey(1, 0.0, in_angle=float("nan")), "in_angle"),
+        (lambda: cv.MayaKey(1, 0.0, in_angle=120.0), "in_angle"),
+        (lambda: cv.MayaKey(1, 0.0, "bogus"), "in tangent type"),
+        (lambda: cv.MayaKey(1, 0.0, "auto", "smooth"), "out tangent type"),
+        (lambda: cv.MayaCurve([cv.MayaKey(1, 0)], fps=0), "fps"),
+        (lambda: cv.MayaCurve([cv.MayaKey(1, 0)], fps=-24), "fps"),
+        (lambda: cv.MayaCurve([cv.MayaKey(1, 0)], fps=float("nan")), "fps"),
+        (lambda: cv.MayaCurve([cv.MayaKey(5, 0), cv.MayaKey(2, 1)]), "out of time order"),
+        (lambda: cv.MayaCurve([cv.MayaKey(5, 0), cv.MayaKey(5, 1)]), "out of time order"),
+        (lambda: cv.MayaCurve([cv.MayaKey(1, 0)], pre_infinity="repeat"), "pre infinity"),
+        (lambda: cv.MayaCurve([cv.MayaKey(1, 0)], post_infinity="bounce"), "post infinity"),
+        (lambda: cv.HoudiniKey(1, 0.0, 0.0, 0.0, -1.0, 1.0), "in_accel"),
+        (lambda: cv.HoudiniKey(1, 0.0, 0.0, 0.0, 1.0, -2.0), "out_accel"),
+        (lambda: cv.HoudiniKey(1, 0.0, float("inf"), 0.0), "in_slope"),
+        (lambda: cv.HoudiniKey(1, float("nan")), "value"),
+        (
+            lambda: cv.HoudiniChannel([cv.HoudiniKey(3, 0), cv.HoudiniKey(1, 0)]),
+            "out of time order",
+        ),
+        (lambda: cv.HoudiniChannel([cv.HoudiniKey(1, 0)], fps=0), "fps"),
+        (lambda: cv.HoudiniChannel([cv.HoudiniKey(1, 0)], before="wrap"), "before extrapolation"),
+    ],
+)
+def test_bad_values_raise_value_error_naming_them(make, fragment: str) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(ValueError, match=fragment):
+        make()
+
+
+def test_vertical_tangent_is_allowed_in_the_model() -> None:
+    curve = cv.MayaCurve(
+        [cv.MayaKey(0, 0.0, "fixed", "fixed", 90.0, 1.0, -90.0, 1.0), cv.MayaKey(10, 1.0)],
+        fps=24,
+        weighted=True,
+    )
+    assert np.all(np.isfinite(curve.evaluate(np.linspace(0, 10, 50))))
+
+
+def test_key_value_rule_and_hold_outside() -> None:
+    curve = cv.MayaCurve([cv.MayaKey(2, 1.0), cv.MayaKey(8, 3.0), cv.MayaKey(12, -1.0)], fps=24)
+    np.testing.assert_array_equal(
+        curve.evaluate([-100.0, 2.0, 8.0, 12.0, 500.0]), [1.0, 1.0, 3.0, -1.0, -1.0]
+    )
+
+
+def test_scalar_and_shape() -> None:
+    curve = cv.MayaCurve([cv.MayaKey(0, 0.0), cv.MayaKey(10, 1.0)], fps=24)
+    assert curve.evaluate(5.0).shape == ()
+    assert curve.evaluate(np.zeros((3, 4))).shape == (3, 4)
+
+
+def test_unsorted_samples_equal_sorted() -> None:
+    curve = cv.MayaCurve(
+        [cv.MayaKey(0, 0.0), cv.MayaKey(10, 5.0, "spline", "spline"), cv.MayaKey(20, 1.0)],
+        fps=24,
+        weighted=True,
+    )
+    frames = np.random.default_rng(3).uniform(-5, 25, 1000)
+    order = np.argsort(frames)
+    np.testing.assert_array_equal(curve.evaluate(frames)[order], curve.evaluate(frames[order]))
+
+
+def _hermite(
+    v0: float, v1: float, m0: float, m1: float, length: float, u: np.ndarray
+) -> np.ndarray:
+    s = u / length
+    h00 = 2 * s**3 - 3 * s**2 + 1
+    h10 = s**3 - 2 * s**2 + s
+    h01 = -2 * s**3 + 3 * s**2
+    h11 = s**3 - s**2
+    return h00 * v0 + h10 * length * m0 + h01 * v1 + h11 * length * m1
+
+
+def test_houdini_bezier_with_default_accels_is_the_hermite() -> None:
+    fps = 30.0
+    channel = cv.HoudiniChannel(
+        [cv.HoudiniKey(1, 2.0, 0.0, 12.0), cv.HoudiniKey(31, -1.0, -4.0, 0.0)], fps=fps
+    )
+    t = np.linspace(0, 1.0, 101)
+    want = _hermite(2.0, -1.0, 12.0, -4.0, 1.0, t)
+    np.testing.assert_allclose(channel.evaluate_seconds(t[:-1]), want[:-1], atol=1e-12)
+
+
+def test_houdini_bezier_handles_from_accel() -> None:
+    # P1 = P0 + A0 (1, S0)/sqrt(1+S0²): check the curve passes the Bezier point at u = 1/2.
+    s0, a0, s1, a1 = 2.0, 0.4, -1.0, 0.2
+    channel = cv.HoudiniChannel(
+        [cv.HoudiniKey(1, 0.0, 0.0, s0, 0.1, a0), cv.HoudiniKey(25, 1.0, s1, 0.0, a1, 0.1)], fps=24
+    )
+    p0, p3 = np.array([0.0, 0.0]), np.array([1.0, 1.0])
+    p1 = p0 + a0 * np.array([1.0, s0]) / math.sqrt(1 + s0**2)
+    p2 = p3 - a1 * np.array([1.0, s1]) / math.sqrt(1 + s1**2)
+    for u in (0.1, 0.5, 0.83):
+        point = (1 - u) ** 3 * p0 + 3 * (1 - u) ** 2 * u * p1 + 3 * (1 - u) * u**2 * p2 + u**3 * p3
+        assert float(channel.evaluate_seconds(point[0])) == pytest.approx(point[1], abs=1e-12)
+
+
+def test_houdini_functions_and_gaps() -> None:
+    keys = [
+        cv.HoudiniKey(1, 1.0, function="constant()"),
+        cv.HoudiniKey(11, 2.0, function="linear()"),
+        cv.HoudiniKey(21, 4.0, 0.0, 3.0, function="cubic()"),
+        cv.HoudiniKey(31, 0.0, function="qlinear()"),
+        cv.HoudiniKey(41, 5.0, function="ease()"),
+        cv.HoudiniKey(51, 1.0),
+    ]
+    channel = cv.HoudiniChannel(keys, fps=10, name="obj/geo1/tx")
+    assert len(channel.warnings) == 1 and "qlinear()" in channel.warnings[0]
+    with pytest.warns(cv.UnevaluatedExpressionWarning, match="qlinear"):
+        values = channel.evaluate([5.0, 16.0, 35.0, 46.0, 51.0, 60.0])
+    assert values[0] == 1.0
+    assert values[1] == pytest.approx(3.0)
+    assert math.isnan(values[2])
+    assert values[3] == pytest.approx(_hermite(5.0, 1.0, 0.0, 0.0, 1.0, np.array([0.5]))[0])
+    assert values[4] == 1.0 and values[5] == 1.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cubic = channel.evaluate(np.array([26.0]))
+    assert cubic[0] == pytest.approx(_hermite(4.0, 0.0, 3.0, 0.0, 1.0, np.array([0.5]))[0])
+
+
+def test_houdini_time_is_frame_minus_one() -> None:
+    channel = cv.HoudiniChannel(
+        [cv.HoudiniKey(1, 0.0, function="linear()"), cv.HoudiniKey(25, 24.0)], fps=24
+    )
+    assert float(channel.evaluate(13.0)) == pytest.approx(12.0)
+    assert float(channel.evaluate_seconds(0.5)) == pytest.approx(12.0)
+
+
+def test_houdini_slope_extrapolation() -> None:
+    channel = cv.HoudiniChannel(
+        [cv.HoudiniKey(1, 0.0, 2.0, 2.0, function="linear()"), cv.HoudiniKey(25, 2.0, 2.0, 3.0)],
+        fps=24,
+        before="slope",
+        after="slope",
+    )
+    assert float(channel.evaluate_seconds(-1.0)) == pytest.approx(-2.0)
+    assert float(channel.evaluate_seconds(2.0)) == pytest.approx(5.0)
+
+
+def test_maya_cycle_relative_offsets() -> None:
+    curve = cv.MayaCurve(
+        [cv.MayaKey(0, 0.0, "linear", "linear"), cv.MayaKey(24, 2.0, "linear", "linear")],
+        fps=24,
+        pre_infinity="cycle_relative",
+        post_infinity="cycle_relative",
+    )
+    np.testing.assert_allclose(curve.evaluate([36.0, 60.0, -12.0]), [3.0, 5.0, -1.0], atol=1e-12)
+
+
+def test_resolved_tangents_report_angle_and_weight() -> None:
+    curve = cv.MayaCurve(
+        [cv.MayaKey(0, 0.0, "fixed", "fixed", 30.0, 2.0, 30.0, 2.0), cv.MayaKey(12, 1.0)],
+        fps=24,
+        weighted=True,
+    )
+    tan = curve.tangents
+    assert tan.out_angle[0] == pytest.approx(30.0)
+    assert tan.out_weight[0] == pytest.approx(2.0)
+    assert tan.out_x[0] == pytest.approx(3 * 2.0 * math.cos(math.radians(30)) / 24)
+    assert tan.out_y[0] == pytest.approx(3 * 2.0 * math.sin(math.radians(30)))
