@@ -1,0 +1,962 @@
+"""The ``curveview`` command line.
+
+::
+
+    curveview [FILE]                     open the window (the demo curve without FILE)
+    curveview --screenshot OUT.png [FILE]
+    curveview report [FILE]              the comparison of every segment of every curve
+    curveview info FILE...               curves, keys, fps, format and warnings
+    curveview convert IN OUT [--fps N] [--keep frames|seconds] [--curve PATTERN] [--format NAME]
+    curveview check FILE... [--tolerance T] [--json] [--jobs N]
+    curveview render [FILE] -o OUT.png [--curve NAME] [--width W] [--height H]
+
+Errors are one line, ``curveview: FILE:LINE: what is wrong``, without a traceback
+unless ``--debug`` is given.  Exit status: 0 success (``check``: every curve within
+tolerance), 1 ``check`` found a curve off by more than the tolerance, 2 unreadable
+input, a usage error, or the window or renderer could not start.
+
+This module imports no Qt: the window (:mod:`curveview.gui.app`) and the renderer
+(:mod:`curveview.gui.render`) are imported only by the commands that need them.
+See ``docs/cli.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import fnmatch
+import json
+import math
+import os
+import sys
+import time
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
+from pathlib import Path
+from typing import Any, NoReturn, TextIO
+
+import numpy as np
+
+from curveview import __version__
+from curveview.bridge import Report, compare, to_houdini, to_maya
+from curveview.convert import houdini_to_maya, maya_to_houdini
+from curveview.demo import demo_document
+from curveview.document import Curve, Document, FormatError
+from curveview.formats import FORMATS, load, save, spec_for
+from curveview.houdini import HoudiniChannel
+from curveview.maya import MayaCurve
+from curveview.units import maya_unit_from_fps
+
+#: Exit status: success; ``check``: every curve within tolerance.
+EXIT_OK = 0
+#: Exit status of ``check`` when a curve differs by more than the tolerance.
+EXIT_DIFFERENT = 1
+#: Exit status for unreadable input, a usage error, or a window/renderer that cannot start.
+EXIT_ERROR = 2
+
+#: Default ``check`` tolerance: largest ``|Maya - Houdini|``, in the curve's value units.
+#: Exact conversions differ by float rounding (about 1e-14 on values of order 10);
+#: a real difference (a wrong accel, a stepnext span) is visible at 1e-3 and above.
+DEFAULT_TOLERANCE = 1e-6
+
+#: ``check`` always shows a progress bar on stderr from this many files on.
+PROGRESS_ALWAYS_FILES = 20
+
+COMMANDS = ("report", "info", "convert", "check", "render")
+_OPEN = "open"  # hidden command: ``curveview [FILE]``
+
+#: Which package's model a writable format stores (``None``: either, as it is).
+_TARGET_PACKAGE = {"anim": "maya", "chn": "houdini", "hscript": "houdini", "json": None}
+
+
+class CliError(Exception):
+    """A failure the command line reports as one line and exit status 2."""
+
+
+class UsageError(CliError):
+    """Bad arguments (argparse's errors, raised instead of exiting)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{message} (see '{self.prog} --help')")
+
+
+# -- entry point -------------------------------------------------------------------
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``curveview`` command line.
+
+    Parameters
+    ----------
+    argv
+        The arguments without the program name; ``sys.argv[1:]`` when ``None``.
+
+    Returns
+    -------
+    int
+        The exit status: 0, 1 (``check`` found a difference above tolerance) or 2
+        (unreadable input, usage error, window or renderer unavailable).
+    """
+    arguments = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    try:
+        args = parser.parse_args(_with_command(arguments))
+    except UsageError as error:
+        _print_error(str(error))
+        return EXIT_ERROR
+    except SystemExit as stop:  # --help, --version
+        return stop.code if isinstance(stop.code, int) else EXIT_OK
+    debug = bool(getattr(args, "debug", False))
+    try:
+        status: int = args.run(args)
+        return status
+    except (FormatError, CliError) as error:
+        if debug:
+            raise
+        _print_error(str(error))
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        if debug:
+            raise
+        _print_error("interrupted")
+        return 130
+    except BrokenPipeError:
+        # ``curveview report | head``: the reader went away; say nothing more.
+        _silence_stdout()
+        return EXIT_OK
+    except Exception as error:
+        if debug:
+            raise
+        _print_error(
+            f"internal error: {type(error).__name__}: {error} (run with --debug for the traceback)"
+        )
+        return EXIT_ERROR
+
+
+def _print_error(message: str) -> None:
+    text = " ".join(str(message).split()) if "\n" in str(message) else str(message)
+    print(f"curveview: {text}", file=sys.stderr)
+
+
+def _warn(message: str) -> None:
+    _print_error(f"warning: {message}")
+
+
+def _silence_stdout() -> None:
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def _with_command(argv: list[str]) -> list[str]:
+    """Insert the hidden ``open`` command when the first positional is not a command."""
+    i = 0
+    while i < len(argv):
+        token = argv[i]
+        if token == "--":
+            return [*argv[:i], _OPEN, *argv[i:]]
+        if token == "--screenshot":
+            i += 2
+            continue
+        if token.startswith("-") and token != "-":
+            if token in ("-h", "--help", "--version"):
+                return argv
+            i += 1
+            continue
+        if token in COMMANDS or token == _OPEN:
+            return argv
+        return [*argv[:i], _OPEN, *argv[i:]]
+    return [*argv, _OPEN]
+
+
+# -- argument parsing --------------------------------------------------------------
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0.0:
+        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
+    return value
+
+
+def _tolerance(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text!r}") from None
+    if not math.isfinite(value) or value < 0.0:
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
+    return value
+
+
+def _jobs(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number >= 0 (0: one per CPU), got {text!r}"
+        )
+    return value
+
+
+def _pixels(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number of pixels, got {text!r}"
+        ) from None
+    if not 64 <= value <= 16384:
+        raise argparse.ArgumentTypeError(f"expected 64 to 16384 pixels, got {value}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of every command (``curveview COMMAND --help`` shows each one)."""
+    common = _Parser(add_help=False)
+    common.add_argument(
+        "--debug",
+        action="store_true",
+        default=argparse.SUPPRESS,
+        help="show the traceback of an error",
+    )
+    formats = ", ".join(f"{s.name} ({' '.join(s.suffixes)})" for s in FORMATS)
+    writable = ", ".join(f"{s.name} ({' '.join(s.suffixes)})" for s in FORMATS if s.writable)
+    parser = _Parser(
+        prog="curveview",
+        description=(
+            "See the same animation curve as Maya and as Houdini evaluate it. "
+            "'curveview [FILE]' opens the window (on the built-in demo without FILE); "
+            "the commands below work without a screen."
+        ),
+        epilog=f"Formats read: {formats}. Exit status: 0 ok, 1 'check' found a difference, 2 error.",
+    )
+    parser.add_argument("--version", action="version", version=f"curveview {__version__}")
+    parser.add_argument("--debug", action="store_true", help="show the traceback of an error")
+    parser.add_argument(
+        "--screenshot",
+        metavar="OUT.png",
+        default=None,
+        help="open the window, save a screenshot of it and exit",
+    )
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    window = commands.add_parser(_OPEN, parents=[common], prog="curveview")
+    window.add_argument(
+        "file", nargs="?", metavar="FILE", help="file to open (the demo curve without it)"
+    )
+    window.add_argument("--screenshot", metavar="OUT.png", default=argparse.SUPPRESS)
+    window.set_defaults(run=_run_open)
+
+    report = commands.add_parser(
+        "report",
+        parents=[common],
+        help="print the comparison of every segment of every curve",
+        description="Convert every curve to the other package and print, for each segment, the largest "
+        "|Maya - Houdini| and why it is (or may be) not exact. Without FILE, the built-in demo.",
+    )
+    report.add_argument(
+        "file", nargs="?", metavar="FILE", help="the file (the built-in demo without it)"
+    )
+    report.add_argument(
+        "--curve",
+        action="append",
+        metavar="PATTERN",
+        help="only curves matching (fnmatch; repeatable)",
+    )
+    report.add_argument(
+        "--tolerance",
+        type=_tolerance,
+        default=DEFAULT_TOLERANCE,
+        help=f"flag unexplained differences above this (default {DEFAULT_TOLERANCE:g})",
+    )
+    report.set_defaults(run=_run_report)
+
+    info = commands.add_parser(
+        "info",
+        parents=[common],
+        help="list the curves of files: keys, fps, format, warnings",
+        description="List the curves of each file with their key counts, frame ranges, tangent types or "
+        "segment functions, infinity modes, and the warnings raised while reading.",
+    )
+    info.add_argument("files", nargs="+", metavar="FILE")
+    info.set_defaults(run=_run_info)
+
+    convert = commands.add_parser(
+        "convert",
+        parents=[common],
+        help="convert a file to .anim, .chn, hscript (.cmd) or curveview JSON",
+        description="Read IN and write OUT, converting the curves to the package OUT is for "
+        "(Maya for .anim, Houdini for .chn and hscript) with the seed's formulas. "
+        f"Writable formats: {writable}.",
+    )
+    convert.add_argument("input", metavar="IN")
+    convert.add_argument("output", metavar="OUT")
+    convert.add_argument(
+        "--fps",
+        type=_positive_float,
+        metavar="N",
+        help="re-create every curve at N frames per second (see --keep)",
+    )
+    convert.add_argument(
+        "--keep",
+        choices=("frames", "seconds"),
+        default="frames",
+        help="with --fps: 'frames' (default) keeps every key on its frame and the curve's shape in frames: "
+        "Maya angles and weights stay, Houdini slopes and accels are recomputed; 'seconds' keeps every key at "
+        "its time in seconds (retimes): Houdini slopes and accels stay, frames and Maya angles are recomputed",
+    )
+    convert.add_argument(
+        "--curve",
+        action="append",
+        metavar="PATTERN",
+        help="only curves whose name matches (fnmatch; repeatable)",
+    )
+    convert.add_argument(
+        "--format", metavar="NAME", help="output format name, overriding OUT's suffix"
+    )
+    convert.set_defaults(run=_run_convert)
+
+    check = commands.add_parser(
+        "check",
+        parents=[common],
+        help="check that every curve converts within a tolerance (exit 0, 1 or 2)",
+        description="For every curve: convert it (a Maya curve to Houdini, a Houdini channel to Maya), "
+        "evaluate both, and compare. Exit 0 when every curve is within tolerance, 1 when any is not, "
+        "2 when a file cannot be read (the others are still checked).",
+    )
+    check.add_argument("files", nargs="+", metavar="FILE")
+    check.add_argument(
+        "--tolerance",
+        type=_tolerance,
+        default=DEFAULT_TOLERANCE,
+        metavar="T",
+        help=f"largest |Maya - Houdini| allowed, in value units (default {DEFAULT_TOLERANCE:g})",
+    )
+    check.add_argument(
+        "--json",
+        action="store_true",
+        help="print the full reports, with per-segment reasons, as JSON",
+    )
+    check.add_argument(
+        "--jobs",
+        "-j",
+        type=_jobs,
+        default=1,
+        metavar="N",
+        help="check N files at once (0: one per CPU)",
+    )
+    check.set_defaults(run=_run_check)
+
+    render = commands.add_parser(
+        "render",
+        parents=[common],
+        help="draw Maya, Houdini and their difference to a PNG, without a screen",
+        description="Draw one curve as Maya evaluates it (frames) beside the converted curve as Houdini "
+        "evaluates it (seconds), with the difference strip underneath, to a PNG. No display is needed.",
+    )
+    render.add_argument(
+        "file", nargs="?", metavar="FILE", help="the file (the built-in demo without it)"
+    )
+    render.add_argument("-o", "--output", required=True, metavar="OUT.png")
+    render.add_argument(
+        "--curve", metavar="NAME", help="the curve to draw (default: the file's first)"
+    )
+    render.add_argument(
+        "--width", type=_pixels, default=1600, help="image width in pixels (default 1600)"
+    )
+    render.add_argument(
+        "--height", type=_pixels, default=900, help="image height in pixels (default 900)"
+    )
+    render.set_defaults(run=_run_render)
+    return parser
+
+
+# -- shared helpers ----------------------------------------------------------------
+
+
+def pair(curve: Curve) -> tuple[MayaCurve, HoudiniChannel, str]:
+    """The Maya curve and the Houdini channel to compare for ``curve``.
+
+    A Maya curve is converted with :func:`~curveview.bridge.to_houdini`, a Houdini
+    channel with :func:`~curveview.bridge.to_maya`.
+
+    Returns
+    -------
+    tuple
+        ``(maya_curve, houdini_channel, package)`` where ``package`` is the curve's
+        own package, ``"maya"`` or ``"houdini"``.
+    """
+    if isinstance(curve, MayaCurve):
+        return curve, to_houdini(curve), "maya"
+    return to_maya(curve), curve, "houdini"
+
+
+def _load(path: str) -> Document:
+    return load(path)
+
+
+def _select(document: Document, patterns: list[str] | None, where: str) -> list[Curve]:
+    if not patterns:
+        return list(document.curves)
+    chosen = [c for c in document.curves if any(fnmatch.fnmatchcase(c.name, p) for p in patterns)]
+    if not chosen:
+        raise CliError(
+            f"{where}: no curve matches {' or '.join(repr(p) for p in patterns)}; the file has "
+            f"{_names_preview(document)}"
+        )
+    return chosen
+
+
+def _names_preview(document: Document, limit: int = 8) -> str:
+    names = document.names
+    if not names:
+        return "no curves"
+    shown = ", ".join(names[:limit])
+    more = f", ... ({len(names)} in all)" if len(names) > limit else ""
+    return f"{len(names)} curve{'s' if len(names) != 1 else ''}: {shown}{more}"
+
+
+def _source(document: Document, path: str | None) -> str:
+    if path is not None:
+        return path
+    return "(demo)" if document.format == "demo" else str(document.source or "(document)")
+
+
+def _curve_warnings(curve: Curve) -> list[str]:
+    notes: list[str] = []
+    if isinstance(curve, HoudiniChannel):
+        notes.extend(curve.warnings)
+    found = curve.metadata.get("warnings") if isinstance(curve.metadata, dict) else None
+    if isinstance(found, (list, tuple)):
+        notes.extend(str(w) for w in found)
+    return notes
+
+
+# -- curveview [FILE] --------------------------------------------------------------
+
+
+def _headless() -> bool:
+    if not sys.platform.startswith("linux"):
+        return False
+    env = os.environ
+    return not (env.get("DISPLAY") or env.get("WAYLAND_DISPLAY") or env.get("QT_QPA_PLATFORM"))
+
+
+_NO_WINDOW_HINT = "'curveview report [FILE]' prints the comparison and 'curveview render FILE -o out.png' draws it without a window"
+
+
+def _run_open(args: argparse.Namespace) -> int:
+    path: str | None = args.file
+    screenshot: str | None = args.screenshot
+    if path is not None:
+        spec_for(path)
+        if not Path(path).exists():
+            raise FormatError(path, "no such file")
+    if screenshot is not None:
+        if Path(screenshot).suffix.lower() != ".png":
+            raise CliError(f"{screenshot}: --screenshot writes a PNG; give a name ending in .png")
+        if _headless():
+            os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    elif _headless():
+        raise CliError(
+            f"the window cannot start: no display (DISPLAY is not set); {_NO_WINDOW_HINT}"
+        )
+    try:
+        from curveview.gui.app import run
+    except ImportError as error:
+        raise CliError(f"the window cannot start ({error}); {_NO_WINDOW_HINT}") from error
+    result = run(path, screenshot=screenshot)
+    return result if isinstance(result, int) else EXIT_OK
+
+
+# -- report ------------------------------------------------------------------------
+
+
+def _run_report(args: argparse.Namespace) -> int:
+    document = _load(args.file) if args.file else demo_document()
+    source = _source(document, args.file)
+    curves = _select(document, args.curve, source)
+    out = sys.stdout
+    print(f"{source}: {_describe(document)}", file=out)
+    for warning in document.warnings:
+        print(f"  warning: {warning}", file=out)
+    for curve in curves:
+        maya, channel, package = pair(curve)
+        report = compare(maya, channel, tolerance=args.tolerance)
+        direction = (
+            "Maya -> Houdini (to_houdini)" if package == "maya" else "Houdini -> Maya (to_maya)"
+        )
+        print(file=out)
+        print(f"[{direction}, {len(curve.keys)} keys]", file=out)
+        print(report.format_table(), file=out)
+        for note in _curve_warnings(curve) + (
+            _curve_warnings(maya) if package == "houdini" else []
+        ):
+            print(f"  note: {note}", file=out)
+    return EXIT_OK
+
+
+def _describe(document: Document) -> str:
+    n = len(document.curves)
+    parts = [document.format or "?", f"{document.fps:g} fps", f"{n} curve{'s' if n != 1 else ''}"]
+    if document.units:
+        parts.append("units " + " ".join(f"{k}={v}" for k, v in document.units.items()))
+    return ", ".join(parts)
+
+
+# -- info --------------------------------------------------------------------------
+
+
+def _run_info(args: argparse.Namespace) -> int:
+    status = EXIT_OK
+    first = True
+    for path in args.files:
+        try:
+            document = _load(path)
+        except FormatError as error:
+            if getattr(args, "debug", False):
+                raise
+            _print_error(str(error))
+            status = EXIT_ERROR
+            continue
+        if not first:
+            print()
+        first = False
+        print(f"{path}: {_describe(document)}")
+        rows = [_info_row(curve) for curve in document.curves]
+        if rows:
+            header = ("curve", "package", "keys", "frames", "tangents / segments", "infinity")
+            print(_table([header, *rows], indent="  ", right={2}))
+        for warning in document.warnings:
+            print(f"  warning: {warning}")
+        for curve in document.curves:
+            for note in _curve_warnings(curve):
+                print(f"  warning: {curve.name}: {note}")
+    return status
+
+
+def _info_row(curve: Curve) -> tuple[str, ...]:
+    frames = curve.frames
+    span = f"{frames[0]:g}-{frames[-1]:g}" if len(frames) else "-"
+    if isinstance(curve, MayaCurve):
+        package = "maya, weighted" if curve.weighted else "maya"
+        types: dict[str, int] = {}
+        for key in curve.keys:
+            for t in (key.in_type, key.out_type):
+                types[t] = types.get(t, 0) + 1
+        kinds = ", ".join(f"{t} {n}" for t, n in sorted(types.items(), key=lambda kv: -kv[1]))
+        infinity = f"{curve.pre_infinity}/{curve.post_infinity}"
+    else:
+        package = "houdini"
+        functions: dict[str, int] = {}
+        for hkey in curve.keys[:-1]:
+            functions[hkey.function] = functions.get(hkey.function, 0) + 1
+        kinds = ", ".join(f"{f} {n}" for f, n in sorted(functions.items(), key=lambda kv: -kv[1]))
+        infinity = f"{curve.before}/{curve.after}"
+    return (curve.name or "(unnamed)", package, str(len(curve.keys)), span, kinds or "-", infinity)
+
+
+def _table(rows: list[tuple[str, ...]], indent: str = "", right: set[int] | None = None) -> str:
+    right = right or set()
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    lines = []
+    for row in rows:
+        cells = [
+            cell.rjust(widths[i]) if i in right else cell.ljust(widths[i])
+            for i, cell in enumerate(row)
+        ]
+        lines.append((indent + "  ".join(cells)).rstrip())
+    return "\n".join(lines)
+
+
+# -- convert -----------------------------------------------------------------------
+
+
+def _run_convert(args: argparse.Namespace) -> int:
+    spec = spec_for(args.output, args.format)
+    if not spec.writable:
+        writable = ", ".join(f"{s.name} ({' '.join(s.suffixes)})" for s in FORMATS if s.writable)
+        raise FormatError(
+            args.output, f"{spec.description} cannot be written; write one of {writable}"
+        )
+    document = _load(args.input)
+    curves = _select(document, args.curve, args.input)
+    fps = document.fps
+    if args.fps is not None:
+        fps = args.fps
+        curves = [with_fps(curve, args.fps, keep=args.keep) for curve in curves]
+    target = _TARGET_PACKAGE.get(spec.name)
+    converted: list[Curve] = []
+    for curve in curves:
+        if target == "houdini" and isinstance(curve, MayaCurve):
+            converted.append(to_houdini(curve))
+        elif target == "maya" and isinstance(curve, HoudiniChannel):
+            maya = to_maya(curve)
+            for note in _curve_warnings(maya):
+                _warn(f"{curve.name}: {note}")
+            converted.append(maya)
+        else:
+            converted.append(curve)
+    units = dict(document.units)
+    if args.fps is not None and "time" in units:
+        units["time"] = maya_unit_from_fps(fps)
+    out = Document(
+        curves=converted,
+        fps=fps,
+        source=None,
+        format=document.format,
+        units=units,
+        warnings=list(document.warnings),
+    )
+    save(out, args.output, args.format)
+    keys = sum(len(c.keys) for c in converted)
+    print(
+        f"{args.output}: wrote {len(converted)} curve{'s' if len(converted) != 1 else ''}, {keys} keys ({spec.name}, {fps:g} fps)"
+    )
+    return EXIT_OK
+
+
+def with_fps(curve: Curve, fps: float, keep: str = "frames") -> Curve:
+    """Re-create a curve at another frame rate.
+
+    Parameters
+    ----------
+    curve
+        A Maya curve or a Houdini channel.
+    fps
+        The new frame rate, frames per second.
+    keep
+        ``"frames"``: every key stays on its frame number and the curve keeps its
+        shape in (frames, value) space.  Maya angles and weights are unchanged;
+        Houdini slopes (value per second) scale by ``fps / old_fps`` and accels are
+        recomputed from the unchanged angles and weights (the window's fps combo
+        does the same).  The animation plays faster or slower.
+
+        ``"seconds"``: every key stays at its time in seconds (a retime).  Houdini
+        slopes and accels are unchanged; Maya frames become ``F * fps / old_fps``
+        (Houdini ``(F - 1) * fps / old_fps + 1``) and given Maya angles and weights
+        are recomputed so each handle keeps its (seconds, value) shape.
+
+    Returns
+    -------
+    MayaCurve or HoudiniChannel
+        A new curve of the same package.  Tangents a Maya key leaves to its type
+        (``auto``, ``spline``...) stay computed.
+    """
+    if keep not in ("frames", "seconds"):
+        raise ValueError(f"keep must be 'frames' or 'seconds', got {keep!r}")
+    old = curve.fps
+    ratio = fps / old
+    if isinstance(curve, MayaCurve):
+        if keep == "frames":
+            return curve.replace(fps=fps)
+        tan = curve.tangents
+        keys = []
+        for i, key in enumerate(curve.keys):
+            changes: dict[str, Any] = {"frame": key.frame * ratio}
+            for side in ("in", "out"):
+                angle = getattr(key, f"{side}_angle")
+                weight = getattr(key, f"{side}_weight")
+                if angle is None and weight is None:
+                    continue
+                theta = math.radians(float(getattr(tan, f"{side}_angle")[i]))
+                if angle is not None:
+                    changes[f"{side}_angle"] = math.degrees(
+                        math.atan2(math.sin(theta), ratio * math.cos(theta))
+                    )
+                if weight is not None:
+                    changes[f"{side}_weight"] = math.hypot(
+                        ratio * weight * math.cos(theta), weight * math.sin(theta)
+                    )
+            keys.append(dataclasses.replace(key, **changes))
+        return curve.replace(keys=keys, fps=fps)
+    if keep == "seconds":
+        keys_h = [dataclasses.replace(k, frame=(k.frame - 1.0) * ratio + 1.0) for k in curve.keys]
+        return curve.replace(keys=keys_h, fps=fps)
+    in_slope = np.array([k.in_slope for k in curve.keys], dtype=np.float64)
+    out_slope = np.array([k.out_slope for k in curve.keys], dtype=np.float64)
+    in_acc, out_acc = curve.accels
+    in_angle, in_weight = houdini_to_maya(in_slope, in_acc, old)
+    out_angle, out_weight = houdini_to_maya(out_slope, out_acc, old)
+    # The accels come from the unchanged angles and weights; the slopes are scaled
+    # exactly (fps * tan(angle) scales with fps), without a tan/atan round trip.
+    _, new_in_acc = maya_to_houdini(np.atleast_1d(in_angle), np.atleast_1d(in_weight), fps)
+    _, new_out_acc = maya_to_houdini(np.atleast_1d(out_angle), np.atleast_1d(out_weight), fps)
+    new_in_acc, new_out_acc = np.atleast_1d(new_in_acc), np.atleast_1d(new_out_acc)
+    keys_h = []
+    for i, hkey in enumerate(curve.keys):
+        keys_h.append(
+            dataclasses.replace(
+                hkey,
+                in_slope=hkey.in_slope * ratio,
+                out_slope=hkey.out_slope * ratio,
+                # A default accel stays the default: it keeps its shape in frames by itself.
+                in_accel=None if hkey.in_accel is None else float(new_in_acc[i]),
+                out_accel=None if hkey.out_accel is None else float(new_out_acc[i]),
+            )
+        )
+    return curve.replace(keys=keys_h, fps=fps)
+
+
+# -- check -------------------------------------------------------------------------
+
+
+def check_file(
+    path: str, tolerance: float = DEFAULT_TOLERANCE, with_reports: bool = False, debug: bool = False
+) -> dict[str, Any]:
+    """Check every curve of one file (the work of ``curveview check`` for one file).
+
+    Parameters
+    ----------
+    path
+        The file.
+    tolerance
+        Largest ``|Maya - Houdini|`` allowed, in value units.
+    with_reports
+        Include each curve's full :meth:`Report.to_dict` (for ``--json``).
+    debug
+        Let unexpected exceptions through instead of reporting them.
+
+    Returns
+    -------
+    dict
+        Plain data (it crosses process boundaries): ``file``, ``error`` (the
+        one-line message or ``None``), ``format``, ``fps``, ``warnings`` and
+        ``curves``, each with ``name``, ``package``, ``keys``, ``max_abs_error``,
+        ``at_frame``, ``within``, ``reasons`` (the non-exact reason codes) and,
+        with ``with_reports``, ``report``.
+    """
+    result: dict[str, Any] = {
+        "file": path,
+        "error": None,
+        "format": None,
+        "fps": None,
+        "warnings": [],
+        "curves": [],
+    }
+    try:
+        document = load(path)
+        result.update(format=document.format, fps=document.fps, warnings=list(document.warnings))
+        for curve in document.curves:
+            maya, channel, package = pair(curve)
+            report = compare(maya, channel, tolerance=tolerance)
+            entry = _check_entry(curve, package, report, tolerance)
+            notes = _curve_warnings(curve) + (_curve_warnings(maya) if package == "houdini" else [])
+            if notes:
+                entry["warnings"] = notes
+            if with_reports:
+                entry["report"] = report.to_dict()
+            result["curves"].append(entry)
+    except FormatError as error:
+        if debug:
+            raise
+        result["error"] = str(error)
+    except Exception as error:
+        if debug:
+            raise
+        result["error"] = (
+            f"{path}: internal error: {type(error).__name__}: {error} (run with --debug for the traceback)"
+        )
+    return result
+
+
+def _check_entry(curve: Curve, package: str, report: Report, tolerance: float) -> dict[str, Any]:
+    codes: list[str] = []
+    for reason in report.reasons:
+        if not reason.exact and reason.code not in codes:
+            codes.append(reason.code)
+    return {
+        "name": curve.name,
+        "package": package,
+        "keys": len(curve.keys),
+        "max_abs_error": report.max_abs_error,
+        "at_frame": report.at_frame,
+        "within": report.within(tolerance),
+        "reasons": codes,
+    }
+
+
+class _Progress:
+    """A one-line progress bar on a stream; on a non-terminal, a line every tenth."""
+
+    def __init__(self, total: int, stream: TextIO, enabled: bool):
+        self.total = total
+        self.stream = stream
+        self.enabled = enabled
+        self.tty = _isatty(stream)
+        self.done = 0
+        self.start = time.perf_counter()
+        self._last_tenth = 0
+
+    def step(self, label: str) -> None:
+        self.done += 1
+        if not self.enabled:
+            return
+        if self.tty:
+            width = 30
+            filled = int(width * self.done / self.total)
+            name = label if len(label) <= 40 else "..." + label[-37:]
+            bar = "#" * filled + "-" * (width - filled)
+            self.stream.write(f"\r\033[Kcheck [{bar}] {self.done}/{self.total} {name}")
+            self.stream.flush()
+        else:
+            tenth = 10 * self.done // self.total
+            if tenth > self._last_tenth:
+                self._last_tenth = tenth
+                self.stream.write(f"check: {self.done}/{self.total} files\n")
+                self.stream.flush()
+
+    def close(self) -> None:
+        if self.enabled and self.tty:
+            elapsed = time.perf_counter() - self.start
+            self.stream.write(f"\r\033[Kcheck: {self.done}/{self.total} files in {elapsed:.1f} s\n")
+            self.stream.flush()
+
+
+def _isatty(stream: TextIO) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):
+        return False
+
+
+def _results_in_order(
+    paths: list[str], work: Callable[[str], dict[str, Any]], jobs: int
+) -> Iterator[dict[str, Any]]:
+    """Yield ``work(path)`` for every path, in input order, computing up to ``jobs`` at once."""
+    if jobs <= 1 or len(paths) <= 1:
+        for path in paths:
+            yield work(path)
+        return
+    with ProcessPoolExecutor(max_workers=min(jobs, len(paths))) as pool:
+        futures: list[Future[dict[str, Any]]] = [pool.submit(work, path) for path in paths]
+        for future in futures:
+            yield future.result()
+
+
+class _CheckWork:
+    """A picklable ``path -> result`` for the process pool."""
+
+    def __init__(self, tolerance: float, with_reports: bool, debug: bool):
+        self.tolerance = tolerance
+        self.with_reports = with_reports
+        self.debug = debug
+
+    def __call__(self, path: str) -> dict[str, Any]:
+        return check_file(path, self.tolerance, self.with_reports, self.debug)
+
+
+def _run_check(args: argparse.Namespace) -> int:
+    paths: list[str] = list(args.files)
+    jobs = args.jobs or (os.cpu_count() or 1)
+    debug = bool(getattr(args, "debug", False))
+    work = _CheckWork(args.tolerance, args.json, debug)
+    show = len(paths) >= PROGRESS_ALWAYS_FILES or (len(paths) > 1 and _isatty(sys.stderr))
+    progress = _Progress(len(paths), sys.stderr, show)
+    results = []
+    try:
+        for result in _results_in_order(paths, work, jobs):
+            results.append(result)
+            progress.step(result["file"])
+    finally:
+        progress.close()
+    errors = [r["error"] for r in results if r["error"] is not None]
+    curves = [c for r in results for c in r["curves"]]
+    status = (
+        EXIT_ERROR
+        if errors
+        else (EXIT_DIFFERENT if any(not c["within"] for c in curves) else EXIT_OK)
+    )
+    for message in errors:
+        _print_error(message)
+    if args.json:
+        data = {"tolerance": args.tolerance, "status": status, "files": results}
+        print(json.dumps(_json_clean(data), indent=2, allow_nan=False))
+        return status
+    header = ("file", "curve", "keys", "max |diff|", "at frame", "result", "reasons")
+    rows: list[tuple[str, ...]] = [header]
+    for r in results:
+        for c in r["curves"]:
+            rows.append(
+                (
+                    r["file"],
+                    c["name"] or "(unnamed)",
+                    str(c["keys"]),
+                    f"{c['max_abs_error']:.3g}",
+                    f"{c['at_frame']:g}",
+                    "ok" if c["within"] else "DIFF",
+                    ", ".join(c["reasons"]) or "-",
+                )
+            )
+    if len(rows) > 1:
+        print(_table(rows, right={2, 3, 4}))
+    n_off = sum(1 for c in curves if not c["within"])
+    read = len(results) - len(errors)
+    summary = (
+        f"{len(curves)} curve{'s' if len(curves) != 1 else ''} in {read} file{'s' if read != 1 else ''}: "
+        f"{len(curves) - n_off} within {args.tolerance:g}, {n_off} not"
+    )
+    if errors:
+        summary += f"; {len(errors)} file{'s' if len(errors) != 1 else ''} unreadable"
+    print(summary)
+    return status
+
+
+def _json_clean(value: Any) -> Any:
+    """Replace NaN and infinities (not JSON) with ``None``, recursively."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _json_clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_clean(v) for v in value]
+    return value
+
+
+# -- render ------------------------------------------------------------------------
+
+
+def _run_render(args: argparse.Namespace) -> int:
+    output = Path(args.output)
+    if output.suffix.lower() != ".png":
+        raise CliError(f"{output}: render writes a PNG; give an output name ending in .png")
+    document = _load(args.file) if args.file else demo_document()
+    if args.curve is not None and args.curve not in document.names:
+        raise CliError(
+            f"{_source(document, args.file)}: no curve named {args.curve!r}; the file has {_names_preview(document)}"
+        )
+    if not document.curves:
+        raise CliError(f"{_source(document, args.file)}: the file has no curves to draw")
+    try:
+        from curveview.gui.render import render_png
+    except ImportError as error:
+        raise CliError(
+            f"the renderer cannot start ({error}); 'curveview report [FILE]' prints the comparison as text"
+        ) from error
+    render_png(document, output, curve_name=args.curve, width=args.width, height=args.height)
+    name = args.curve or document.curves[0].name
+    print(f"{output}: {args.width}x{args.height} PNG of {name or '(unnamed)'}")
+    return EXIT_OK
+
+
+__all__ = [
+    "DEFAULT_TOLERANCE",
+    "EXIT_DIFFERENT",
+    "EXIT_ERROR",
+    "EXIT_OK",
+    "build_parser",
+    "check_file",
+    "main",
+    "pair",
+    "with_fps",
+]

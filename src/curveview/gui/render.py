@@ -1,0 +1,599 @@
+"""Headless rendering: one curve as Maya and as Houdini evaluate it, and their difference, to a PNG.
+
+This is what ``curveview render`` uses, and what someone without a screen uses to
+look at a conversion.  It builds a standalone widget (it does not need the window
+of :mod:`curveview.gui.app`):
+
+* left, **Maya**: the curve in frames, its keys and handles (angle and weight),
+  the Houdini curve as a faint dashed overlay;
+* right, **Houdini**: the converted channel in seconds (frame ``F`` at
+  ``(F - 1) / fps``), its keys and handles (slope and accel), the Maya curve as
+  an overlay; both plots frame the same frame range;
+* underneath, the **difference strip** ``|Maya - Houdini|`` over frames, with the
+  largest difference and its frame written on it, and the segments that fall in
+  a non-exact case of SEMANTICS §2 shaded and labelled with their reason codes;
+* a list of those segments and their reasons.
+
+Colours are the Okabe–Ito palette (readable with every common colour-vision
+deficiency): orange for Maya, sky blue for Houdini, vermillion for the
+difference, yellow for the shaded segments, on a dark theme.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from curveview.bridge import Report, compare, to_houdini, to_maya
+from curveview.document import Curve, Document
+from curveview.formats import atomic_write
+from curveview.houdini import HoudiniChannel
+from curveview.maya import SPAN_CURVE, MayaCurve
+
+# -- palette (Okabe & Ito, 2008) -----------------------------------------------------
+
+MAYA_COLOUR = "#E69F00"  # orange
+HOUDINI_COLOUR = "#56B4E9"  # sky blue
+DIFFERENCE_COLOUR = "#D55E00"  # vermillion
+SHADE_COLOUR = (240, 228, 66)  # yellow, for non-exact segments
+WINDOW_BACKGROUND = "#1b1d21"
+PLOT_BACKGROUND = "#22252a"
+TEXT_COLOUR = "#d0d4da"
+DIM_TEXT_COLOUR = "#8d939c"
+
+_APP: Any = None  # the QApplication render_png created, kept alive
+
+
+def _ensure_app() -> Any:
+    """The running QApplication, or a new one (offscreen when there is no display)."""
+    global _APP
+    from PySide6.QtWidgets import QApplication
+
+    app = QApplication.instance()
+    if app is None:
+        env = os.environ
+        headless = sys.platform.startswith("linux") and not (
+            env.get("DISPLAY") or env.get("WAYLAND_DISPLAY")
+        )
+        if headless and not env.get("QT_QPA_PLATFORM"):
+            env["QT_QPA_PLATFORM"] = "offscreen"
+        app = QApplication(["curveview-render"])
+        _APP = app
+    elif not isinstance(app, QApplication):
+        raise RuntimeError(
+            "a QCoreApplication without widgets is running; render_png needs a QApplication"
+        )
+    return app
+
+
+def render_png(
+    document: Document,
+    out_path: str | Path,
+    curve_name: str | None = None,
+    width: int = 1600,
+    height: int = 900,
+) -> None:
+    """Draw one curve of a document as Maya and as Houdini evaluate it, and save a PNG.
+
+    Parameters
+    ----------
+    document
+        The document.  A Maya curve is converted with ``to_houdini``, a Houdini
+        channel with ``to_maya``; both are evaluated and compared.
+    out_path
+        The PNG to write (atomically: a temporary file beside it, then renamed).
+    curve_name
+        The curve to draw; the document's first curve when ``None``.
+    width, height
+        Image size in pixels.
+
+    Raises
+    ------
+    KeyError
+        If ``curve_name`` is not in the document.
+    ValueError
+        If the document has no curves or the size is not positive.
+    curveview.FormatError
+        If the PNG cannot be written.
+    """
+    if width <= 0 or height <= 0:
+        raise ValueError(f"image size must be positive, got {width}x{height}")
+    if not document.curves:
+        raise ValueError("the document has no curves to draw")
+    curve = document.curve(curve_name) if curve_name is not None else document.curves[0]
+    image = render_image(document, curve, width, height)
+    path = Path(out_path)
+
+    def write(tmp: Path) -> None:
+        if not image.save(str(tmp), "PNG"):
+            raise OSError(f"Qt could not write a PNG to {tmp}")
+
+    atomic_write(path, write)
+
+
+def render_image(document: Document, curve: Curve, width: int, height: int) -> Any:
+    """The rendered comparison of ``curve`` as a ``QImage`` of exactly ``width`` x ``height``."""
+    app = _ensure_app()
+    from PySide6.QtCore import Qt
+
+    widget = _build_widget(document, curve, width, height)
+    widget.setAttribute(Qt.WidgetAttribute.WA_DontShowOnScreen, True)
+    widget.show()
+    for _ in range(3):
+        app.processEvents()
+    image = widget.grab().toImage()
+    widget.close()
+    widget.deleteLater()
+    app.processEvents()
+    if image.width() != width or image.height() != height:
+        image = image.scaled(
+            width,
+            height,
+            Qt.AspectRatioMode.IgnoreAspectRatio,
+            Qt.TransformationMode.SmoothTransformation,
+        )
+    return image
+
+
+# -- the widget ------------------------------------------------------------------------
+
+
+def _pair(curve: Curve) -> tuple[MayaCurve, HoudiniChannel, str]:
+    if isinstance(curve, MayaCurve):
+        return curve, to_houdini(curve), "maya"
+    return to_maya(curve), curve, "houdini"
+
+
+def _fmt(x: float) -> str:
+    return "nan" if not math.isfinite(x) else f"{x:.3g}"
+
+
+def _build_widget(document: Document, curve: Curve, width: int, height: int) -> Any:
+    import pyqtgraph as pg
+    from PySide6.QtWidgets import QHBoxLayout, QLabel, QVBoxLayout, QWidget
+
+    maya, channel, package = _pair(curve)
+    report = compare(maya, channel)
+    fps = maya.fps
+
+    root = QWidget()
+    root.setObjectName("curveviewRender")
+    root.setFixedSize(width, height)
+    root.setStyleSheet(
+        f"QWidget#curveviewRender {{ background: {WINDOW_BACKGROUND}; }}"
+        f" QLabel {{ color: {TEXT_COLOUR}; background: transparent; }}"
+    )
+    layout = QVBoxLayout(root)
+    margin = max(6, min(14, width // 110))
+    layout.setContentsMargins(margin, margin // 2, margin, margin // 2)
+    layout.setSpacing(max(2, margin // 3))
+    font_px = max(10, min(15, round(height / 60)))
+
+    header = QLabel(_header_html(document, curve, maya, channel, package, report))
+    header.setStyleSheet(f"font-size: {font_px + 1}px;")
+    header.setWordWrap(True)
+    layout.addWidget(header)
+
+    # frames shown: the whole comparison grid (keys and any infinity range), padded
+    frames = report.frames
+    x0, x1 = (float(frames.min()), float(frames.max())) if frames.size else (0.0, 1.0)
+    if x1 - x0 < 1e-9:
+        x0, x1 = x0 - 1.0, x1 + 1.0
+    pad = 0.03 * (x1 - x0)
+    x0, x1 = x0 - pad, x1 + pad
+    plot_width_px = (width - 3 * margin) / 2 - 70
+    median_span = float(np.median(np.diff(maya.frames))) if len(maya.keys) > 1 else x1 - x0
+    draw_handles = plot_width_px * median_span / (x1 - x0) >= 14.0
+    maya_handles = _maya_handles(maya) if draw_handles else None
+    houdini_handles = _houdini_handles(channel) if draw_handles else None
+    handle_values = (
+        np.concatenate([maya_handles[3], houdini_handles[3]])
+        if maya_handles and houdini_handles
+        else ()
+    )
+    y0, y1 = _value_range(report, maya, channel, handle_values)
+
+    plots = QHBoxLayout()
+    plots.setSpacing(margin)
+    maya_plot = _plot(pg, font_px)
+    houdini_plot = _plot(pg, font_px)
+    maya_plot.setTitle(
+        _title("Maya", MAYA_COLOUR, "frames · angle and weight"), size=f"{font_px + 1}px"
+    )
+    houdini_plot.setTitle(
+        _title("Houdini", HOUDINI_COLOUR, f"seconds = (F − 1) / {fps:g} · slope and accel"),
+        size=f"{font_px + 1}px",
+    )
+    maya_plot.setLabel("bottom", "frame")
+    houdini_plot.setLabel("bottom", "seconds")
+    for plot in (maya_plot, houdini_plot):
+        plot.setLabel("left", "value")
+    plots.addWidget(maya_plot, 1)
+    plots.addWidget(houdini_plot, 1)
+    layout.addLayout(plots, 6)
+
+    strip = _plot(pg, font_px)
+    strip.setLabel("left", "|Maya − Houdini|" if height >= 700 else "|M − H|")
+    strip.setLabel("bottom", "frame")
+    layout.addWidget(strip, 2)
+
+    reasons = QLabel(_reasons_html(report, max_lines=max(2, (height // 5) // (font_px + 6))))
+    reasons.setStyleSheet(f"font-size: {font_px}px;")
+    reasons.setWordWrap(True)
+    layout.addWidget(reasons)
+
+    s0, s1 = (x0 - 1.0) / fps, (x1 - 1.0) / fps
+    seconds = (frames - 1.0) / fps
+    _shade(pg, maya_plot, report, y0, y1, 18, to_x=lambda f: f)
+    _shade(pg, houdini_plot, report, y0, y1, 18, to_x=lambda f: (f - 1.0) / fps)
+
+    # Maya plot: the Houdini overlay, the Maya curve, handles, keys
+    maya_plot.plot(
+        frames,
+        report.houdini_values,
+        pen=_pen(pg, HOUDINI_COLOUR, 1.2, alpha=150, dash=True),
+        connect="finite",
+        antialias=True,
+    )
+    maya_plot.plot(
+        frames, report.maya_values, pen=_pen(pg, MAYA_COLOUR, 2.2), connect="finite", antialias=True
+    )
+    if maya_handles is not None:
+        _draw_handles(pg, maya_plot, *maya_handles, MAYA_COLOUR)
+    _draw_keys(pg, maya_plot, maya.frames, maya.values, MAYA_COLOUR)
+
+    houdini_plot.plot(
+        seconds,
+        report.maya_values,
+        pen=_pen(pg, MAYA_COLOUR, 1.2, alpha=150, dash=True),
+        connect="finite",
+        antialias=True,
+    )
+    houdini_plot.plot(
+        seconds,
+        report.houdini_values,
+        pen=_pen(pg, HOUDINI_COLOUR, 2.2),
+        connect="finite",
+        antialias=True,
+    )
+    if houdini_handles is not None:
+        _draw_handles(pg, houdini_plot, *houdini_handles, HOUDINI_COLOUR)
+    _draw_keys(pg, houdini_plot, channel.seconds, channel.values, HOUDINI_COLOUR)
+    untied = np.array(
+        [k.in_value is not None and k.in_value != k.value for k in channel.keys], dtype=bool
+    )
+    if untied.any():
+        in_values = channel.in_values
+        houdini_plot.addItem(
+            pg.ScatterPlotItem(
+                channel.seconds[untied],
+                in_values[untied],
+                size=9,
+                symbol="o",
+                pen=pg.mkPen(HOUDINI_COLOUR, width=1.5),
+                brush=pg.mkBrush(0, 0, 0, 0),
+            )
+        )
+
+    at = report.at_frame
+    # Mark where the largest difference is only when it is more than float rounding.
+    significant = (
+        math.isfinite(at)
+        and math.isfinite(report.max_abs_error)
+        and report.max_abs_error > 1e-9 * max(1.0, y1 - y0)
+    )
+    if significant:
+        for plot, x in ((maya_plot, at), (houdini_plot, (at - 1.0) / fps)):
+            plot.addItem(
+                pg.InfiniteLine(
+                    pos=x, angle=90, pen=_pen(pg, DIFFERENCE_COLOUR, 1.0, alpha=170, dash=True)
+                )
+            )
+
+    maya_plot.setXRange(x0, x1, padding=0)
+    houdini_plot.setXRange(s0, s1, padding=0)
+    for plot in (maya_plot, houdini_plot):
+        plot.setYRange(y0, y1, padding=0)
+
+    # the difference strip
+    diff = np.abs(report.maya_values - report.houdini_values)
+    finite = diff[np.isfinite(diff)]
+    top = float(finite.max()) if finite.size else 0.0
+    d1 = max(top * 1.3, 1e-6 * max(1.0, y1 - y0))
+    _shade(
+        pg,
+        strip,
+        report,
+        0.0,
+        d1,
+        45,
+        to_x=lambda f: f,
+        labels=True,
+        width_px=width - 2 * margin - 70,
+    )
+    strip.plot(
+        frames,
+        diff,
+        pen=_pen(pg, DIFFERENCE_COLOUR, 1.8),
+        connect="finite",
+        antialias=True,
+        fillLevel=0.0,
+        fillBrush=pg.mkBrush(213, 94, 0, 60),
+    )
+    if significant:
+        strip.addItem(
+            pg.InfiniteLine(
+                pos=at, angle=90, pen=_pen(pg, DIFFERENCE_COLOUR, 1.0, alpha=200, dash=True)
+            )
+        )
+    if math.isfinite(at) and math.isfinite(report.max_abs_error):
+        strip.addItem(
+            pg.ScatterPlotItem(
+                [at],
+                [report.max_abs_error],
+                size=8,
+                pen=pg.mkPen(TEXT_COLOUR),
+                brush=pg.mkBrush(DIFFERENCE_COLOUR),
+            )
+        )
+    label = pg.TextItem(
+        html=(
+            f"<span style='color:{TEXT_COLOUR}; font-size:{font_px}px; background-color:{PLOT_BACKGROUND}'>"
+            f"largest |Maya − Houdini| = <b style='color:{DIFFERENCE_COLOUR}'>{_fmt(report.max_abs_error)}</b>"
+            f" at frame <b>{report.at_frame:g}</b></span>"
+        ),
+        anchor=(1.0, 0.0),
+    )
+    label.setPos(x1, d1)
+    label.setZValue(20)
+    strip.addItem(label)
+    strip.setXRange(x0, x1, padding=0)
+    strip.setYRange(-0.04 * d1, d1, padding=0)
+    for plot in (maya_plot, houdini_plot, strip):
+        plot.getAxis("left").setWidth(int(4.8 * font_px) + 16)
+    return root
+
+
+def _title(name: str, colour: str, detail: str) -> str:
+    return f"<span style='color:{colour}'><b>{name}</b></span> <span style='color:{DIM_TEXT_COLOUR}'>{html.escape(detail)}</span>"
+
+
+def _header_html(
+    document: Document,
+    curve: Curve,
+    maya: MayaCurve,
+    channel: HoudiniChannel,
+    package: str,
+    report: Report,
+) -> str:
+    source = (
+        "built-in demo"
+        if document.format == "demo"
+        else (document.source.name if document.source else "(document)")
+    )
+    index = next((i for i, c in enumerate(document.curves) if c is curve), 0)
+    direction = "Maya curve → to_houdini" if package == "maya" else "Houdini channel → to_maya"
+    weighted = "weighted" if maya.weighted else "non-weighted"
+    n_off = sum(1 for s in report.segments if not s.exact)
+    return (
+        f"<b>{html.escape(curve.name or '(unnamed)')}</b>"
+        f" <span style='color:{DIM_TEXT_COLOUR}'>— {html.escape(source)}, curve {index + 1} of {len(document.curves)}"
+        f" · {len(curve.keys)} keys · {maya.fps:g} fps · {direction} · {weighted}"
+        f" · {n_off} of {len(report.segments)} segments not exact</span>"
+        f" &nbsp; <span style='color:{MAYA_COLOUR}'>━ Maya</span>"
+        f" &nbsp;<span style='color:{HOUDINI_COLOUR}'>━ Houdini</span>"
+        f" &nbsp;<span style='color:{DIM_TEXT_COLOUR}'>(dashed: the other package)</span>"
+        f" &nbsp;<span style='color:{DIFFERENCE_COLOUR}'>━ difference</span>"
+    )
+
+
+def _reasons_html(report: Report, max_lines: int) -> str:
+    off = [s for s in report.segments if not s.exact]
+    if not off:
+        return f"<span style='color:{DIM_TEXT_COLOUR}'>Every segment converts exactly (no non-exact case of SEMANTICS §2).</span>"
+    lines = []
+    for s in off[:max_lines]:
+        where = _segment_tag(s)
+        reasons = "; ".join(
+            f"<b>{html.escape(r.code)}</b>: {html.escape(r.message)}"
+            for r in s.reasons
+            if not r.exact
+        )
+        lines.append(
+            f"<span style='color:{SHADE_COLOUR_HEX}'>■</span> {where} (frames {s.start_frame:g}–{s.end_frame:g}),"
+            f" max <span style='color:{DIFFERENCE_COLOUR}'>{_fmt(s.max_abs_error)}</span> at {s.at_frame:g} — {reasons}"
+        )
+    if len(off) > max_lines:
+        lines.append(
+            f"<span style='color:{DIM_TEXT_COLOUR}'>… and {len(off) - max_lines} more: curveview report FILE</span>"
+        )
+    return "<br>".join(lines)
+
+
+SHADE_COLOUR_HEX = "#{:02X}{:02X}{:02X}".format(*SHADE_COLOUR)
+
+
+def _segment_tag(segment: Any) -> str:
+    return {"pre": "pre", "post": "post"}.get(segment.part, f"seg {segment.index}")
+
+
+def _value_range(
+    report: Report, maya: MayaCurve, channel: HoudiniChannel, handle_values: Any = ()
+) -> tuple[float, float]:
+    """The value range to show: both curves and every key, then handle ends within half a range more."""
+    values = np.concatenate(
+        [report.maya_values, report.houdini_values, maya.values, channel.values, channel.in_values]
+    )
+    values = values[np.isfinite(values)]
+    if not values.size:
+        return -1.0, 1.0
+    lo, hi = float(values.min()), float(values.max())
+    span = hi - lo
+    if span < 1e-12:
+        span = max(1.0, abs(hi))
+    ends = np.asarray(handle_values, dtype=np.float64)
+    ends = ends[np.isfinite(ends)]
+    if ends.size:
+        lo = max(min(lo, float(ends.min())), lo - 0.5 * span)
+        hi = min(max(hi, float(ends.max())), hi + 0.5 * span)
+        span = hi - lo
+    return lo - 0.08 * span, hi + 0.08 * span
+
+
+def _plot(pg: Any, font_px: int) -> Any:
+    from PySide6.QtGui import QFont
+
+    plot = pg.PlotWidget(background=PLOT_BACKGROUND)
+    plot.setMenuEnabled(False)
+    plot.hideButtons()
+    item = plot.getPlotItem()
+    item.showGrid(x=True, y=True, alpha=0.12)
+    font = QFont()
+    font.setPixelSize(max(9, font_px - 2))
+    for name in ("left", "bottom"):
+        axis = item.getAxis(name)
+        axis.setPen(pg.mkPen(DIM_TEXT_COLOUR))
+        axis.setTextPen(pg.mkPen(TEXT_COLOUR))
+        axis.setStyle(tickFont=font)
+        axis.enableAutoSIPrefix(False)
+        axis.label.setFont(font)
+    return plot
+
+
+def _pen(pg: Any, colour: str, width: float, alpha: int = 255, dash: bool = False) -> Any:
+    from PySide6.QtCore import Qt
+    from PySide6.QtGui import QColor
+
+    qc = QColor(colour)
+    qc.setAlpha(alpha)
+    pen = pg.mkPen(qc, width=width)
+    if dash:
+        pen.setStyle(Qt.PenStyle.DashLine)
+    pen.setCosmetic(True)
+    return pen
+
+
+def _shade(
+    pg: Any,
+    plot: Any,
+    report: Report,
+    y0: float,
+    y1: float,
+    alpha: int,
+    to_x: Any,
+    labels: bool = False,
+    width_px: float = 0.0,
+) -> None:
+    """Shade the non-exact segments; in the strip, write their reason codes on them."""
+    frames = report.frames
+    total = float(frames.max() - frames.min()) if frames.size > 1 else 1.0
+    for s in report.segments:
+        if s.exact or not (math.isfinite(s.start_frame) and math.isfinite(s.end_frame)):
+            continue
+        a, b = to_x(s.start_frame), to_x(s.end_frame)
+        region = pg.LinearRegionItem(
+            values=(a, b), movable=False, brush=pg.mkBrush(*SHADE_COLOUR, alpha), pen=pg.mkPen(None)
+        )
+        region.setZValue(-10)
+        for line in region.lines:
+            line.setPen(pg.mkPen(None))
+        plot.addItem(region)
+        if labels:
+            tag = _segment_tag(s)
+            codes = list(dict.fromkeys(r.code for r in s.reasons if not r.exact))
+            px = width_px * (s.end_frame - s.start_frame) / max(total * 1.06, 1e-12) - 6.0
+            candidates = [
+                f"{tag}: {', '.join(codes)}",
+                f"{tag}: {codes[0]}…" if codes else tag,
+                tag,
+            ]
+            text = next((c for c in candidates if 7.0 * len(c) <= px), None)
+            if text is None:
+                continue
+            item = pg.TextItem(text, color=SHADE_COLOUR, anchor=(0.0, 0.0))
+            item.setPos(a, y1)
+            plot.addItem(item)
+
+
+def _draw_keys(pg: Any, plot: Any, x: Any, y: Any, colour: str) -> None:
+    plot.addItem(
+        pg.ScatterPlotItem(
+            x, y, size=8, symbol="o", pen=pg.mkPen("#ffffff", width=1.2), brush=pg.mkBrush(colour)
+        )
+    )
+
+
+def _draw_handles(
+    pg: Any, plot: Any, xs: Any, ys: Any, ends_x: Any, ends_y: Any, colour: str
+) -> None:
+    if len(xs) == 0:
+        return
+    plot.plot(xs, ys, pen=_pen(pg, colour, 1.0, alpha=190), connect="pairs", antialias=True)
+    plot.addItem(
+        pg.ScatterPlotItem(
+            ends_x,
+            ends_y,
+            size=6,
+            symbol="s",
+            pen=pg.mkPen(colour, width=1.2),
+            brush=pg.mkBrush(PLOT_BACKGROUND),
+        )
+    )
+
+
+def _maya_handles(curve: MayaCurve) -> tuple[Any, Any, Any, Any]:
+    """Line pairs and end points of the handles next to curve spans, in (frames, value)."""
+    n = len(curve.keys)
+    if n < 2:
+        return np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0)
+    tan = curve.tangents
+    kinds = curve.span_kinds
+    frames, values = curve.frames, curve.values
+    out_i = np.nonzero(kinds[: n - 1] == SPAN_CURVE)[0]
+    in_i = out_i + 1
+    out_a, in_a = np.radians(tan.out_angle[out_i]), np.radians(tan.in_angle[in_i])
+    out_end = (
+        frames[out_i] + tan.out_weight[out_i] * np.cos(out_a),
+        values[out_i] + tan.out_weight[out_i] * np.sin(out_a),
+    )
+    in_end = (
+        frames[in_i] - tan.in_weight[in_i] * np.cos(in_a),
+        values[in_i] - tan.in_weight[in_i] * np.sin(in_a),
+    )
+    return _pairs(frames[out_i], values[out_i], *out_end, frames[in_i], values[in_i], *in_end)
+
+
+def _houdini_handles(channel: HoudiniChannel) -> tuple[Any, Any, Any, Any]:
+    """Line pairs and end points of the bezier()/cubic() handles, in (seconds, value)."""
+    n = len(channel.keys)
+    if n < 2:
+        return np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0)
+    curved = np.array([f in ("bezier", "cubic") for f in channel.functions[: n - 1]], dtype=bool)
+    out_i = np.nonzero(curved)[0]
+    in_i = out_i + 1
+    in_acc, out_acc = channel.accels
+    seconds, values, in_values = channel.seconds, channel.values, channel.in_values
+    out_slope = np.array([k.out_slope for k in channel.keys])[out_i]
+    in_slope = np.array([k.in_slope for k in channel.keys])[in_i]
+    out_dx = out_acc[out_i] / np.sqrt(1.0 + out_slope**2)
+    in_dx = in_acc[in_i] / np.sqrt(1.0 + in_slope**2)
+    out_end = (seconds[out_i] + out_dx, values[out_i] + out_slope * out_dx)
+    in_end = (seconds[in_i] - in_dx, in_values[in_i] - in_slope * in_dx)
+    return _pairs(seconds[out_i], values[out_i], *out_end, seconds[in_i], in_values[in_i], *in_end)
+
+
+def _pairs(
+    ax: Any, ay: Any, aex: Any, aey: Any, bx: Any, by: Any, bex: Any, bey: Any
+) -> tuple[Any, Any, Any, Any]:
+    xs = np.concatenate([np.column_stack([ax, aex]).ravel(), np.column_stack([bx, bex]).ravel()])
+    ys = np.concatenate([np.column_stack([ay, aey]).ravel(), np.column_stack([by, bey]).ravel()])
+    return xs, ys, np.concatenate([aex, bex]), np.concatenate([aey, bey])
+
+
+__all__ = ["render_image", "render_png"]
