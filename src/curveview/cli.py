@@ -401,10 +401,6 @@ def pair(curve: Curve) -> tuple[MayaCurve, HoudiniChannel, str]:
     return to_maya(curve), curve, "houdini"
 
 
-def _load(path: str) -> Document:
-    return load(path)
-
-
 def _select(document: Document, patterns: list[str] | None, where: str) -> list[Curve]:
     if not patterns:
         return list(document.curves)
@@ -483,7 +479,7 @@ def _run_open(args: argparse.Namespace) -> int:
 
 
 def _run_report(args: argparse.Namespace) -> int:
-    document = _load(args.file) if args.file else demo_document()
+    document = load(args.file) if args.file else demo_document()
     source = _source(document, args.file)
     curves = _select(document, args.curve, source)
     out = sys.stdout
@@ -520,13 +516,10 @@ def _describe(document: Document) -> str:
 def _run_info(args: argparse.Namespace) -> int:
     status = EXIT_OK
     first = True
+    debug = bool(getattr(args, "debug", False))
     for path in args.files:
-        try:
-            document = _load(path)
-        except FormatError as error:
-            if getattr(args, "debug", False):
-                raise
-            _print_error(str(error))
+        document = _try_load(path, debug)
+        if document is None:
             status = EXIT_ERROR
             continue
         if not first:
@@ -541,8 +534,28 @@ def _run_info(args: argparse.Namespace) -> int:
             print(f"  warning: {warning}")
         for curve in document.curves:
             for note in _curve_warnings(curve):
-                print(f"  warning: {curve.name}: {note}")
+                if not any(note in w for w in document.warnings):
+                    print(f"  warning: {curve.name}: {note}")
     return status
+
+
+def _try_load(path: str, debug: bool) -> Document | None:
+    """Load a file, or print its one-line error and return ``None`` (``debug``: raise)."""
+    try:
+        return load(path)
+    except FormatError as error:
+        if debug:
+            raise
+        _print_error(str(error))
+    except Exception as error:
+        if debug:
+            raise
+        _print_error(_internal(path, error))
+    return None
+
+
+def _internal(path: str, error: BaseException) -> str:
+    return f"{path}: internal error: {type(error).__name__}: {error} (run with --debug for the traceback)"
 
 
 def _info_row(curve: Curve) -> tuple[str, ...]:
@@ -589,7 +602,7 @@ def _run_convert(args: argparse.Namespace) -> int:
         raise FormatError(
             args.output, f"{spec.description} cannot be written; write one of {writable}"
         )
-    document = _load(args.input)
+    document = load(args.input)
     curves = _select(document, args.curve, args.input)
     fps = document.fps
     if args.fps is not None:
@@ -764,9 +777,7 @@ def check_file(
     except Exception as error:
         if debug:
             raise
-        result["error"] = (
-            f"{path}: internal error: {type(error).__name__}: {error} (run with --debug for the traceback)"
-        )
+        result["error"] = _internal(path, error)
     return result
 
 
@@ -930,7 +941,7 @@ def _run_render(args: argparse.Namespace) -> int:
     output = Path(args.output)
     if output.suffix.lower() != ".png":
         raise CliError(f"{output}: render writes a PNG; give an output name ending in .png")
-    document = _load(args.file) if args.file else demo_document()
+    document = load(args.file) if args.file else demo_document()
     if args.curve is not None and args.curve not in document.names:
         raise CliError(
             f"{_source(document, args.file)}: no curve named {args.curve!r}; the file has {_names_preview(document)}"

@@ -1,0 +1,835 @@
+"""The ``curveview`` command line: every command, its exit codes and its one-line errors.
+
+Most tests run ``main([...])`` in-process with ``capsys``; a few run the real
+``python -m curveview`` in a subprocess.  Inputs are built here with the models
+and written with ``cv.save``, or taken from the corpus (named in each test).
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import itertools
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import types
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+import curveview as cv
+from curveview.cli import DEFAULT_TOLERANCE, main, with_fps
+from curveview.demo import demo_curves
+
+ERROR_LINE = re.compile(r"^curveview: \S.*$")
+
+
+def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
+    status = main(list(args))
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def one_error_line(err: str) -> str:
+    """The stderr of a failed command: exactly one ``curveview: ...`` line, no traceback."""
+    lines = err.splitlines()
+    assert len(lines) == 1, f"expected one error line, got {lines!r}"
+    assert ERROR_LINE.match(lines[0]), lines[0]
+    assert "Traceback" not in err
+    return lines[0]
+
+
+# -- inputs built here ----------------------------------------------------------------
+
+
+def exact_channel(name: str = "geo1/tx") -> cv.HoudiniChannel:
+    """Bezier keys with explicit accels: ``to_maya`` reproduces them exactly (weighted, fixed)."""
+    return cv.HoudiniChannel(
+        [
+            cv.HoudiniKey(1, 0.0, in_slope=0.0, out_slope=12.0, in_accel=0.2, out_accel=0.35),
+            cv.HoudiniKey(13, 5.0, in_slope=-3.0, out_slope=-3.0, in_accel=0.4, out_accel=0.1),
+            cv.HoudiniKey(25, 1.0, in_slope=0.0, out_slope=0.0),
+        ],
+        fps=24.0,
+        name=name,
+    )
+
+
+def untied_channel(name: str = "geo1/ty") -> cv.HoudiniChannel:
+    """A key whose entering value (2) differs from its leaving value (5) before a bezier():
+    no Maya key can hold both, so the converted curve is off near frame 13."""
+    return cv.HoudiniChannel(
+        [
+            cv.HoudiniKey(1, 0.0, out_slope=6.0),
+            cv.HoudiniKey(13, 5.0, in_slope=0.0, out_slope=0.0, in_value=2.0),
+            cv.HoudiniKey(25, 0.0),
+        ],
+        fps=24.0,
+        name=name,
+    )
+
+
+def write_channels(path: Path, *channels: cv.HoudiniChannel) -> Path:
+    cv.save(cv.Document(curves=list(channels), fps=channels[0].fps), path)
+    return path
+
+
+@pytest.fixture()
+def exact_chn(tmp_path: Path) -> Path:
+    return write_channels(tmp_path / "exact.chn", exact_channel())
+
+
+@pytest.fixture()
+def inexact_chn(tmp_path: Path) -> Path:
+    return write_channels(
+        tmp_path / "inexact.chn", exact_channel("geo1/tx"), untied_channel("geo1/ty")
+    )
+
+
+@pytest.fixture()
+def broken_chn(tmp_path: Path) -> Path:
+    path = tmp_path / "broken.chn"
+    path.write_text(
+        "{\n    channel tx {\n      segment { length = banana expr = bezier() }\n", encoding="utf-8"
+    )
+    return path
+
+
+# -- --version, usage ----------------------------------------------------------------
+
+
+def test_version(capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, _ = run(capsys, "--version")
+    assert status == 0
+    assert out.strip() == f"curveview {cv.__version__}"
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("check",),
+        ("convert", "only-one.chn"),
+        ("check", "x.chn", "--tolerance", "-1"),
+        ("check", "x.chn", "--jobs", "many"),
+        ("render", "--width", "12", "-o", "x.png"),
+        ("info", "--no-such-option", "x.chn"),
+    ],
+)
+def test_usage_errors_are_one_line_and_exit_2(
+    capsys: pytest.CaptureFixture[str], args: tuple[str, ...]
+) -> None:
+    status, out, err = run(capsys, *args)
+    assert status == 2
+    line = one_error_line(err)
+    assert "--help" in line
+    assert out == ""
+
+
+def test_help_lists_every_command(capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, _ = run(capsys, "--help")
+    assert status == 0
+    for command in ("report", "info", "convert", "check", "render"):
+        assert command in out
+
+
+# -- report ----------------------------------------------------------------------------
+
+
+def test_report_on_the_demo_lists_every_segment_and_the_stepnext_reason(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    status, out, err = run(capsys, "report")
+    assert status == 0
+    assert err == ""
+    lines = out.splitlines()
+    for curve in demo_curves():
+        assert any(line.startswith(f"{curve.name}: largest |Maya - Houdini|") for line in lines), (
+            curve.name
+        )
+        frames = [key.frame for key in curve.keys]
+        for index, (a, b) in enumerate(itertools.pairwise(frames)):
+            rows = [line for line in lines if re.match(rf"^\s+{index}\s+{a:g}-{b:g}\s", line)]
+            assert rows, f"{curve.name}: no row for segment {index} (frames {a:g}-{b:g})"
+    # The demo's stepnext span is frames 25-31 (see curveview.demo): its row carries the reason.
+    (stepnext_row,) = [line for line in lines if re.match(r"^\s+3\s+25-31\s", line)]
+    assert "stepnext" in stepnext_row
+    assert "stepnext_span:" in stepnext_row
+    # The post-infinity cycle is reported as its own part.
+    assert any(re.match(r"^\s+post\s", line) and "infinity" in line for line in lines)
+    assert "regressing_handle" in out
+    assert "step_span (exact)" in out
+
+
+def test_report_curve_pattern_and_no_match(capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, _ = run(capsys, "report", "--curve", "*.nonweighted")
+    assert status == 0
+    assert "demo.nonweighted: largest" in out
+    assert "demo.weighted: largest" not in out
+    status, out, err = run(capsys, "report", "--curve", "nothing*")
+    assert status == 2
+    line = one_error_line(err)
+    assert "'nothing*'" in line and "demo.weighted" in line
+
+
+def test_report_of_a_houdini_file_converts_to_maya(
+    capsys: pytest.CaptureFixture[str], inexact_chn: Path
+) -> None:
+    status, out, _ = run(capsys, "report", str(inexact_chn))
+    assert status == 0
+    assert "Houdini -> Maya (to_maya)" in out
+    assert "untied_value" in out
+    # to_maya's own note about the untied key is printed with the curve.
+    assert "note:" in out and "untied" in out
+
+
+def test_python_m_curveview_report_in_a_subprocess() -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "curveview", "report"], capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == ""
+    assert "demo.weighted: largest |Maya - Houdini| = 3.5 at frame 25" in result.stdout
+    assert "stepnext_span" in result.stdout
+    assert "demo.nonweighted" in result.stdout
+
+
+# -- errors ----------------------------------------------------------------------------
+
+
+def test_missing_file_is_one_line(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    missing = tmp_path / "missing.chn"
+    status, _out, err = run(capsys, "report", str(missing))
+    assert status == 2
+    assert one_error_line(err) == f"curveview: {missing}: no such file"
+
+
+def test_broken_file_names_file_and_line(
+    capsys: pytest.CaptureFixture[str], broken_chn: Path
+) -> None:
+    status, _, err = run(capsys, "info", str(broken_chn))
+    assert status == 2
+    line = one_error_line(err)
+    assert re.match(rf"^curveview: {re.escape(str(broken_chn))}:\d+: ", line), line
+
+
+def test_unknown_suffix_is_one_line(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    path = tmp_path / "notes.txt"
+    path.write_text("hello\n", encoding="utf-8")
+    status, _, err = run(capsys, "info", str(path))
+    assert status == 2
+    assert "unknown file suffix '.txt'" in one_error_line(err)
+
+
+def test_debug_re_raises(broken_chn: Path, tmp_path: Path) -> None:
+    with pytest.raises(cv.FormatError):
+        main(["--debug", "report", str(broken_chn)])
+    with pytest.raises(cv.FormatError):
+        main(["report", str(broken_chn), "--debug"])
+    with pytest.raises(cv.FormatError):
+        main(["--debug", "check", str(broken_chn)])
+
+
+def test_error_in_a_subprocess_has_no_traceback(broken_chn: Path) -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "curveview", "check", str(broken_chn)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert result.returncode == 2
+    assert "Traceback" not in result.stderr
+    errors = [line for line in result.stderr.splitlines() if line.startswith("curveview:")]
+    assert len(errors) == 1 and str(broken_chn) in errors[0]
+    debug = subprocess.run(
+        [sys.executable, "-m", "curveview", "--debug", "check", str(broken_chn)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert debug.returncode != 0
+    assert "Traceback" in debug.stderr and "FormatError" in debug.stderr
+
+
+# -- info ----------------------------------------------------------------------------------
+
+
+def info_rows(out: str, path: Path) -> tuple[str, list[list[str]]]:
+    """The header line of ``path`` and its curve rows, split on runs of two spaces."""
+    lines = out.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith(f"{path}: "))
+    rows = []
+    for line in lines[start + 2 :]:
+        if not line.startswith("  ") or line.startswith("  warning:"):
+            break
+        rows.append(re.split(r"\s{2,}", line.strip()))
+    return lines[start], rows
+
+
+def test_info_on_houdini_corpus_files(capsys: pytest.CaptureFixture[str], corpus: Path) -> None:
+    hip = corpus / "houdini" / "sidefxlabs_simple_shapes.1.0.hip"
+    chn = corpus / "houdini" / "sidefxlabs_dembones_sphere1.chn"
+    cmd = corpus / "houdini" / "opscript_jellyfish_chkey_excerpt.cmd"
+    status, out, err = run(capsys, "info", str(hip), str(chn), str(cmd))
+    assert status == 0, err
+    # PROVENANCE.md: fps 24 and 24 keyed channels, bezier() segments.
+    header, rows = info_rows(out, hip)
+    assert "hip" in header and "24 fps" in header and "24 curves" in header
+    assert len(rows) == 24
+    assert all(row[1] == "houdini" and row[4].startswith("bezier()") for row in rows)
+    # Counted by hand in the file: channels tx, ty, tz of 6 keys each (18 segments).
+    header, rows = info_rows(out, chn)
+    assert "3 curves" in header
+    assert [row[0].rsplit("/", 1)[1] for row in rows] == ["tx", "ty", "tz"]
+    assert [row[2] for row in rows] == ["6", "6", "6"]
+    # The opscript excerpt: CONTROLLER/yTranslate has 5 chkey lines; no fps command (warned).
+    header, rows = info_rows(out, cmd)
+    assert "hscript" in header
+    assert ["CONTROLLER/yTranslate", "houdini", "5"] == rows[1 - 1][:3]
+    assert "warning:" in out and "fps" in out
+
+
+def test_info_on_fbx_corpus_files(capsys: pytest.CaptureFixture[str], corpus: Path) -> None:
+    # Checked by hand in the ASCII files: TimeMode 6 (30 fps) and KeyTime *10;
+    # TimeMode 11 (24 fps) and KeyTime *12.
+    interpolation = corpus / "fbx" / "ufbx_maya_anim_interpolation_7700_ascii.fbx"
+    modes = corpus / "fbx" / "ufbx_maya_interpolation_modes_7500_ascii.fbx"
+    status, out, err = run(capsys, "info", str(interpolation), str(modes))
+    assert status == 0, err
+    header, rows = info_rows(out, interpolation)
+    assert "fbx" in header and "30 fps" in header and "1 curve" in header
+    assert len(rows) == 1 and rows[0][1].startswith("maya") and rows[0][2] == "10"
+    assert "stepnext" in rows[0][4]
+    header, rows = info_rows(out, modes)
+    assert "24 fps" in header and rows[0][2] == "12"
+
+
+def test_info_on_maya_corpus_files(capsys: pytest.CaptureFixture[str], corpus: Path) -> None:
+    # Counted by hand: 302 'anim' lines of which 288 have animData, 1152 key lines; timeUnit ntscf.
+    gundam = corpus / "maya" / "ssbh_editor_try_gundam_support_1.anim"
+    example = corpus / "maya" / "ssbh_editor_example.anim"
+    status, out, err = run(capsys, "info", str(gundam), str(example))
+    assert status == 0, err
+    header, rows = info_rows(out, gundam)
+    assert "60 fps" in header and "288 curves" in header
+    assert sum(int(row[2]) for row in rows) == 1152
+    header, rows = info_rows(out, example)
+    # 23 'anim' lines, 20 with animData, 60 key lines.
+    assert "60 fps" in header and "20 curves" in header
+    assert sum(int(row[2]) for row in rows) == 60
+
+
+def test_info_keeps_going_after_an_unreadable_file(
+    capsys: pytest.CaptureFixture[str], exact_chn: Path, broken_chn: Path
+) -> None:
+    status, out, err = run(capsys, "info", str(broken_chn), str(exact_chn))
+    assert status == 2
+    assert str(broken_chn) in one_error_line(err)
+    _header, rows = info_rows(out, exact_chn)
+    assert len(rows) == 1 and rows[0][2] == "3"
+
+
+# -- convert ---------------------------------------------------------------------------------
+
+
+def assert_same_channel_keys(
+    a: cv.HoudiniChannel, b: cv.HoudiniChannel, tol: float = 1e-12
+) -> None:
+    assert len(a.keys) == len(b.keys)
+    np.testing.assert_allclose(a.frames, b.frames, rtol=0, atol=tol)
+    np.testing.assert_allclose(a.values, b.values, rtol=0, atol=tol)
+    np.testing.assert_allclose(a.in_values, b.in_values, rtol=0, atol=tol)
+    for attr in ("in_slope", "out_slope"):
+        np.testing.assert_allclose(
+            [getattr(k, attr) for k in a.keys],
+            [getattr(k, attr) for k in b.keys],
+            rtol=tol,
+            atol=tol,
+        )
+    for mine, theirs in zip(a.accels, b.accels, strict=True):
+        np.testing.assert_allclose(mine, theirs, rtol=tol, atol=tol)
+    assert a.functions == b.functions
+
+
+def test_convert_chn_to_hscript_and_back_keeps_keys(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    source = write_channels(
+        tmp_path / "in.chn", exact_channel("geo1/tx"), untied_channel("geo1/ty")
+    )
+    cmd, back = tmp_path / "mid.cmd", tmp_path / "back.chn"
+    status, out, err = run(capsys, "convert", str(source), str(cmd))
+    assert status == 0, err
+    assert out.startswith(f"{cmd}: wrote 2 curves, 6 keys")
+    assert (
+        sum(line.startswith("chkey ") for line in cmd.read_text(encoding="utf-8").splitlines()) == 6
+    )
+    status, _, err = run(capsys, "convert", str(cmd), str(back))
+    assert status == 0, err
+    for original, again in zip(cv.load(source).curves, cv.load(back).curves, strict=True):
+        assert isinstance(original, cv.HoudiniChannel) and isinstance(again, cv.HoudiniChannel)
+        assert_same_channel_keys(original, again)
+
+
+def test_convert_maya_to_houdini_goes_through_the_bridge(
+    capsys: pytest.CaptureFixture[str], corpus: Path, tmp_path: Path
+) -> None:
+    fbx = corpus / "fbx" / "ufbx_maya_tangent_spline_7700_ascii.fbx"
+    out_cmd = tmp_path / "spline.cmd"
+    status, _, err = run(capsys, "convert", str(fbx), str(out_cmd))
+    assert status == 0, err
+    (maya,) = cv.load(fbx).curves
+    (channel,) = cv.load(out_cmd).curves
+    assert isinstance(maya, cv.MayaCurve) and isinstance(channel, cv.HoudiniChannel)
+    # The seed: S = fps * tan(angle), checked key by key against the Maya curve's own tangents.
+    expected_slope = maya.fps * np.tan(np.radians(maya.tangents.out_angle))
+    np.testing.assert_allclose(
+        [k.out_slope for k in channel.keys], expected_slope, rtol=1e-12, atol=1e-12
+    )
+    # PROVENANCE.md: Maya's own values for this curve at frames 0..17 (24 fps).
+    maya_values = [
+        0,
+        3.5,
+        6,
+        6.51562,
+        6.375,
+        6.04688,
+        6,
+        6.67313,
+        7.71167,
+        8.39438,
+        8,
+        3.63667,
+        -1.04,
+        -1.96474,
+        -1.68059,
+        -1,
+        0.277,
+        2,
+    ]
+    np.testing.assert_allclose(channel.evaluate(np.arange(18.0)), maya_values, atol=1e-5)
+
+
+def test_convert_anim_to_chn_and_back_keeps_keys(
+    capsys: pytest.CaptureFixture[str], corpus: Path, tmp_path: Path
+) -> None:
+    anim = corpus / "maya" / "ssbh_editor_try_gundam_support_1.anim"
+    original = cv.load(anim)
+    assert original.fps == 60.0
+    # A .chn holds the channels of one node: take one node's curves.
+    node = original.curves[0].name.split(".")[0]
+    pattern = f"{node}.*"
+    chosen = [c for c in original.curves if fnmatch.fnmatchcase(c.name, pattern)]
+    mid, back, back2 = tmp_path / "mid.chn", tmp_path / "back.anim", tmp_path / "back2.anim"
+    status, _, err = run(capsys, "convert", str(anim), str(mid), "--curve", pattern)
+    assert status == 0, err
+    # A .chn stores seconds but no frame rate: say it is 60 fps and keep the seconds.
+    status, _, err = run(capsys, "convert", str(mid), str(back), "--fps", "60", "--keep", "seconds")
+    assert status == 0, err
+    again = cv.load(back)
+    assert again.fps == 60.0 and len(again.curves) == len(chosen)
+    for a, b in zip(chosen, again.curves, strict=True):
+        assert isinstance(a, cv.MayaCurve) and isinstance(b, cv.MayaCurve)
+        np.testing.assert_allclose(b.frames, a.frames, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(b.values, a.values, rtol=0, atol=1e-9)
+        grid = np.linspace(a.frames[0] - 2, a.frames[-1] + 2, 400)
+        np.testing.assert_allclose(b.evaluate(grid), a.evaluate(grid), rtol=0, atol=1e-9)
+    # hscript carries the rate: no --fps needed.
+    cmd = tmp_path / "mid.cmd"
+    assert run(capsys, "convert", str(anim), str(cmd), "--curve", pattern)[0] == 0
+    assert run(capsys, "convert", str(cmd), str(back2))[0] == 0
+    assert [len(c.keys) for c in cv.load(back2).curves] == [len(c.keys) for c in chosen]
+
+
+def test_convert_curve_pattern_selects_and_errors(
+    capsys: pytest.CaptureFixture[str], corpus: Path, tmp_path: Path
+) -> None:
+    hip = corpus / "houdini" / "sidefxlabs_simple_shapes.1.0.hip"
+    out_chn = tmp_path / "round.chn"
+    status, out, err = run(capsys, "convert", str(hip), str(out_chn), "--curve", "*/round*")
+    assert status == 0, err
+    # In the file, by hand: roundcorners, rounddivisions, rounddistance and their
+    # concave and convex variants: 9 channels.
+    written = cv.load(out_chn)
+    assert len(written.curves) == 9
+    assert all(name.rsplit("/", 1)[1].startswith("round") for name in written.names)
+    assert "wrote 9 curves" in out
+    status, out, err = run(
+        capsys, "convert", str(hip), str(tmp_path / "none.chn"), "--curve", "*/nothing*"
+    )
+    assert status == 2
+    line = one_error_line(err)
+    assert "'*/nothing*'" in line and str(hip) in line
+    assert not (tmp_path / "none.chn").exists()
+
+
+def test_convert_refuses_unwritable_formats(
+    capsys: pytest.CaptureFixture[str], exact_chn: Path, tmp_path: Path
+) -> None:
+    status, _, err = run(capsys, "convert", str(exact_chn), str(tmp_path / "out.fbx"))
+    assert status == 2
+    assert "cannot be written" in one_error_line(err)
+    status, _, err = run(
+        capsys, "convert", str(exact_chn), str(tmp_path / "out.xyz"), "--format", "nope"
+    )
+    assert status == 2
+    assert "unknown format 'nope'" in one_error_line(err)
+
+
+def test_convert_format_overrides_the_suffix(
+    capsys: pytest.CaptureFixture[str], exact_chn: Path, tmp_path: Path
+) -> None:
+    out_txt = tmp_path / "paste-me.txt"
+    status, _, err = run(capsys, "convert", str(exact_chn), str(out_txt), "--format", "hscript")
+    assert status == 0, err
+    assert "chkey " in out_txt.read_text(encoding="utf-8")
+
+
+def test_convert_fps_keeps_frames_and_maya_angles(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    source = write_channels(tmp_path / "in.cmd", exact_channel("geo1/tx"))
+    out_cmd = tmp_path / "out.cmd"
+    status, _, err = run(capsys, "convert", str(source), str(out_cmd), "--fps", "30")
+    assert status == 0, err
+    (before,) = cv.load(source).curves
+    (after,) = cv.load(out_cmd).curves
+    assert isinstance(before, cv.HoudiniChannel) and isinstance(after, cv.HoudiniChannel)
+    assert after.fps == 30.0
+    np.testing.assert_allclose(after.frames, before.frames, atol=1e-9)
+    # Maya's view of the keys is unchanged: the same angles and weights at either rate.
+    a0, w0 = cv.houdini_to_maya(
+        np.array([k.out_slope for k in before.keys]), before.accels[1], before.fps
+    )
+    a1, w1 = cv.houdini_to_maya(
+        np.array([k.out_slope for k in after.keys]), after.accels[1], after.fps
+    )
+    np.testing.assert_allclose(a1, a0, atol=1e-9)
+    np.testing.assert_allclose(w1, w0, rtol=1e-9)
+    # And the slopes (value per second) scale with the rate.
+    np.testing.assert_allclose(
+        [k.out_slope for k in after.keys], [k.out_slope * 30 / 24 for k in before.keys], rtol=1e-12
+    )
+
+
+# -- with_fps, the rule behind --fps -----------------------------------------------------------
+
+
+def weighted_maya_curve() -> cv.MayaCurve:
+    return cv.MayaCurve(
+        [
+            cv.MayaKey(
+                1,
+                0.0,
+                "fixed",
+                "fixed",
+                in_angle=0.0,
+                in_weight=3.0,
+                out_angle=40.0,
+                out_weight=4.0,
+            ),
+            cv.MayaKey(
+                11,
+                5.0,
+                "fixed",
+                "fixed",
+                in_angle=-20.0,
+                in_weight=2.0,
+                out_angle=-20.0,
+                out_weight=5.0,
+            ),
+            cv.MayaKey(31, 1.0, "flat", "flat"),
+        ],
+        fps=24.0,
+        weighted=True,
+        name="n.tx",
+    )
+
+
+def test_with_fps_keep_frames_on_maya_keeps_angles_and_weights() -> None:
+    curve = weighted_maya_curve()
+    moved = with_fps(curve, 30.0, keep="frames")
+    assert isinstance(moved, cv.MayaCurve)
+    assert moved.fps == 30.0 and moved.keys == curve.keys
+    channel = cv.to_houdini(moved)
+    angles = np.array([0.0 if k.out_angle is None else k.out_angle for k in curve.keys])
+    np.testing.assert_allclose(
+        [k.out_slope for k in channel.keys[:2]], 30.0 * np.tan(np.radians(angles[:2])), rtol=1e-12
+    )
+
+
+def test_with_fps_keep_seconds_on_maya_keeps_the_curve_in_seconds() -> None:
+    curve = weighted_maya_curve()
+    moved = with_fps(curve, 30.0, keep="seconds")
+    assert isinstance(moved, cv.MayaCurve)
+    np.testing.assert_allclose(moved.frames, curve.frames * 30.0 / 24.0)
+    seconds = np.linspace(-0.2, 1.5, 500)
+    np.testing.assert_allclose(
+        moved.evaluate_seconds(seconds), curve.evaluate_seconds(seconds), atol=1e-9
+    )
+
+
+def test_with_fps_on_houdini_channels() -> None:
+    channel = exact_channel()
+    frames = np.linspace(0, 30, 500)
+    same_frames = with_fps(channel, 30.0, keep="frames")
+    np.testing.assert_allclose(same_frames.evaluate(frames), channel.evaluate(frames), atol=1e-9)
+    same_seconds = with_fps(channel, 30.0, keep="seconds")
+    assert isinstance(same_seconds, cv.HoudiniChannel)
+    assert [k.out_accel for k in same_seconds.keys] == [k.out_accel for k in channel.keys]
+    seconds = np.linspace(-0.1, 1.2, 500)
+    np.testing.assert_allclose(
+        same_seconds.evaluate_seconds(seconds), channel.evaluate_seconds(seconds), atol=1e-12
+    )
+    with pytest.raises(ValueError, match="keep"):
+        with_fps(channel, 30.0, keep="ticks")
+
+
+# -- check -------------------------------------------------------------------------------------
+
+
+def check_rows(out: str) -> list[list[str]]:
+    lines = out.splitlines()
+    assert lines[0].split()[:2] == ["file", "curve"]
+    return [re.split(r"\s{2,}", line.strip()) for line in lines[1:-1]]
+
+
+def test_check_exact_file_exits_0(capsys: pytest.CaptureFixture[str], exact_chn: Path) -> None:
+    status, out, err = run(capsys, "check", str(exact_chn))
+    assert status == 0, err
+    (row,) = check_rows(out)
+    assert row[0] == str(exact_chn) and row[2] == "3" and row[5] == "ok"
+    assert float(row[3]) <= DEFAULT_TOLERANCE
+    assert out.splitlines()[-1].startswith("1 curve in 1 file: 1 within")
+
+
+def test_check_inexact_file_exits_1(capsys: pytest.CaptureFixture[str], inexact_chn: Path) -> None:
+    status, out, _ = run(capsys, "check", str(inexact_chn))
+    assert status == 1
+    rows = {row[1].rsplit("/", 1)[1]: row for row in check_rows(out)}
+    assert rows["tx"][5] == "ok"
+    assert rows["ty"][5] == "DIFF"
+    # The untied key at frame 13 enters at 2 in Houdini; the Maya key keeps 5.
+    assert float(rows["ty"][3]) > 1.0
+    assert "untied_value" in rows["ty"][6]
+    # A tolerance above the difference passes the same file.
+    assert run(capsys, "check", str(inexact_chn), "--tolerance", "10")[0] == 0
+
+
+def test_check_stepnext_in_corpus_fbx_exits_1(
+    capsys: pytest.CaptureFixture[str], corpus: Path
+) -> None:
+    fbx = corpus / "fbx" / "ufbx_maya_anim_interpolation_7700_ascii.fbx"
+    status, out, _ = run(capsys, "check", str(fbx))
+    assert status == 1
+    (row,) = check_rows(out)
+    assert row[5] == "DIFF" and "stepnext_span" in row[6]
+
+
+def test_check_unreadable_exits_2_and_checks_the_rest(
+    capsys: pytest.CaptureFixture[str], exact_chn: Path, inexact_chn: Path, broken_chn: Path
+) -> None:
+    status, out, err = run(capsys, "check", str(exact_chn), str(broken_chn), str(inexact_chn))
+    assert status == 2
+    assert str(broken_chn) in one_error_line(err)
+    files = {row[0] for row in check_rows(out)}
+    assert files == {str(exact_chn), str(inexact_chn)}
+    assert out.splitlines()[-1].endswith("1 file unreadable")
+
+
+def test_check_json_parses_and_carries_reasons(
+    capsys: pytest.CaptureFixture[str], inexact_chn: Path, broken_chn: Path
+) -> None:
+    status, out, _err = run(capsys, "check", "--json", str(inexact_chn), str(broken_chn))
+    assert status == 2
+    data = json.loads(out)
+    assert data["status"] == 2 and data["tolerance"] == DEFAULT_TOLERANCE
+    good, bad = data["files"]
+    assert (
+        bad["file"] == str(broken_chn)
+        and bad["error"].startswith(str(broken_chn))
+        and bad["curves"] == []
+    )
+    curves = {c["name"].rsplit("/", 1)[1]: c for c in good["curves"]}
+    assert curves["tx"]["within"] is True and curves["ty"]["within"] is False
+    report = curves["ty"]["report"]
+    codes = [r["code"] for s in report["segments"] for r in s["reasons"]]
+    assert "untied_value" in codes
+    segment = next(
+        s for s in report["segments"] if any(r["code"] == "untied_value" for r in s["reasons"])
+    )
+    assert segment["start_frame"] == 13.0 and segment["end_frame"] == 25.0
+    assert all(set(r) == {"code", "message", "exact"} for r in segment["reasons"])
+    assert math.isclose(curves["ty"]["max_abs_error"], report["max_abs_error"])
+
+
+def test_check_json_has_no_nan(capsys: pytest.CaptureFixture[str], corpus: Path) -> None:
+    # Expression segments are not evaluated: their difference is NaN, written as null.
+    chn = corpus / "houdini" / "cgru_distrib_pyro_save_slices_exprsegments.chn"
+    status, out, _ = run(capsys, "check", "--json", str(chn))
+    assert status == 1
+    assert "NaN" not in out
+    data = json.loads(out)
+    codes = {
+        r["code"]
+        for c in data["files"][0]["curves"]
+        for s in c["report"]["segments"]
+        for r in s["reasons"]
+    }
+    assert "unevaluated_expression" in codes
+
+
+def test_check_jobs_2_gives_the_same_output_as_jobs_1(
+    capsys: pytest.CaptureFixture[str],
+    tmp_path: Path,
+    exact_chn: Path,
+    inexact_chn: Path,
+    broken_chn: Path,
+) -> None:
+    paths = [exact_chn, inexact_chn, broken_chn]
+    for i in range(5):
+        paths.append(
+            write_channels(
+                tmp_path / f"extra{i}.chn", exact_channel(f"n{i}/tx"), untied_channel(f"n{i}/ty")
+            )
+        )
+    args = [str(p) for p in paths]
+    one = run(capsys, "check", "--jobs", "1", *args)
+    two = run(capsys, "check", "--jobs", "2", *args)
+    assert one == two
+    assert one[0] == 2
+    one_json = run(capsys, "check", "--json", "-j", "1", *args)
+    two_json = run(capsys, "check", "--json", "-j", "2", *args)
+    assert one_json == two_json
+    assert [f["file"] for f in json.loads(one_json[1])["files"]] == args
+
+
+def test_check_progress_bar_for_many_files(
+    capsys: pytest.CaptureFixture[str], exact_chn: Path
+) -> None:
+    args = [str(exact_chn)] * 20
+    status, out, err = run(capsys, "check", *args)
+    assert status == 0
+    # stderr is not a terminal here: one line per tenth, the last one complete.
+    progress = err.splitlines()
+    assert progress and all(line.startswith("check: ") for line in progress)
+    assert progress[-1] == "check: 20/20 files"
+    assert len(check_rows(out)) == 20
+    status, _, err = run(capsys, "check", *args[:3])
+    assert err == ""
+
+
+def test_check_corpus(capsys: pytest.CaptureFixture[str], corpus: Path) -> None:
+    """Every Houdini corpus channel converts to Maya within tolerance, except the
+    expression segments of cgru_distrib_pyro_save_slices_exprsegments.chn."""
+    files = [
+        *sorted((corpus / "houdini").glob("*.chn")),
+        corpus / "houdini" / "sidefxlabs_simple_shapes.1.0.hip",
+        corpus / "houdini" / "opscript_jellyfish_chkey_excerpt.cmd",
+    ]
+    status, out, err = run(capsys, "check", *map(str, files))
+    assert status == 1, err
+    off = [row for row in check_rows(out) if row[5] != "ok"]
+    assert [row[1] for row in off] == ["cgru_distrib_pyro_save_slices_exprsegments/f2"]
+    assert off[0][6] == "unevaluated_expression"
+
+
+# -- the window command --------------------------------------------------------------------------
+
+
+@pytest.fixture()
+def fake_app(monkeypatch: pytest.MonkeyPatch) -> list[tuple[Any, Any]]:
+    calls: list[tuple[Any, Any]] = []
+    module = types.ModuleType("curveview.gui.app")
+
+    def fake_run(path: Any, screenshot: Any = None) -> int:
+        calls.append((path, screenshot))
+        return 0
+
+    module.run = fake_run  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "curveview.gui.app", module)
+    monkeypatch.setenv("QT_QPA_PLATFORM", "offscreen")
+    return calls
+
+
+def test_no_arguments_opens_the_window_on_the_demo(
+    capsys: pytest.CaptureFixture[str], fake_app: list[Any]
+) -> None:
+    assert run(capsys)[0] == 0
+    assert fake_app == [(None, None)]
+
+
+def test_file_and_screenshot_go_to_the_window(
+    capsys: pytest.CaptureFixture[str], fake_app: list[Any], exact_chn: Path
+) -> None:
+    assert run(capsys, str(exact_chn))[0] == 0
+    assert run(capsys, "--screenshot", "shot.png", str(exact_chn))[0] == 0
+    assert run(capsys, str(exact_chn), "--screenshot", "shot.png")[0] == 0
+    assert run(capsys, "--screenshot", "shot.png")[0] == 0
+    assert fake_app == [
+        (str(exact_chn), None),
+        (str(exact_chn), "shot.png"),
+        (str(exact_chn), "shot.png"),
+        (None, "shot.png"),
+    ]
+
+
+def test_window_on_a_missing_file_is_one_line(
+    capsys: pytest.CaptureFixture[str], fake_app: list[Any], tmp_path: Path
+) -> None:
+    status, _, err = run(capsys, str(tmp_path / "nope.chn"))
+    assert status == 2
+    assert "no such file" in one_error_line(err)
+    assert fake_app == []
+
+
+def test_window_without_pyside_suggests_report(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, "curveview.gui.app", None)  # import fails
+    monkeypatch.setenv("QT_QPA_PLATFORM", "offscreen")
+    status, _, err = run(capsys)
+    assert status == 2
+    line = one_error_line(err)
+    assert "window cannot start" in line and "curveview report" in line
+
+
+def test_window_without_a_display_suggests_report(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, fake_app: list[Any]
+) -> None:
+    if not sys.platform.startswith("linux"):
+        pytest.skip("the display check is for Linux (X11/Wayland)")
+    for name in ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"):
+        monkeypatch.delenv(name, raising=False)
+    status, _, err = run(capsys)
+    assert status == 2
+    line = one_error_line(err)
+    assert "no display" in line and "curveview report" in line
+    assert fake_app == []
+    # A screenshot needs no display: it goes offscreen by itself.
+    assert run(capsys, "--screenshot", "shot.png")[0] == 0
+    assert fake_app == [(None, "shot.png")]
+    assert os.environ["QT_QPA_PLATFORM"] == "offscreen"
+
+
+# -- Qt-free ------------------------------------------------------------------------------------------
+
+
+def test_cli_commands_load_no_qt(exact_chn: Path) -> None:
+    code = (
+        "import sys\n"
+        "from curveview.cli import main\n"
+        f"assert main(['report']) == 0\n"
+        f"assert main(['check', {str(exact_chn)!r}]) == 0\n"
+        f"assert main(['info', {str(exact_chn)!r}]) == 0\n"
+        "print('QT=' + ','.join(sorted(m for m in sys.modules if m.split('.')[0] in ('PySide6', 'pyqtgraph', 'shiboken6'))))\n"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip().splitlines()[-1] == "QT="
