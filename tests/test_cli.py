@@ -833,3 +833,12 @@ def test_cli_commands_load_no_qt(exact_chn: Path) -> None:
     )
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip().splitlines()[-1] == "QT="
+
+
+def test_convert_into_a_missing_folder_is_one_line(
+    capsys: pytest.CaptureFixture[str], exact_chn: Path, tmp_path: Path
+) -> None:
+    target = tmp_path / "no-such-folder" / "out.cmd"
+    status, _, err = run(capsys, "convert", str(exact_chn), str(target))
+    assert status == 2
+    assert "does not exist" in one_error_line(err)

@@ -117,15 +117,21 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         _print_error(str(error))
         return EXIT_ERROR
+    except BrokenPipeError:
+        # ``curveview report | head``: the reader went away; say nothing more.
+        _silence_stdout()
+        return EXIT_OK
+    except OSError as error:
+        if debug:
+            raise
+        where = f"{error.filename}: " if error.filename else ""
+        _print_error(f"{where}{error.strerror or error}")
+        return EXIT_ERROR
     except KeyboardInterrupt:
         if debug:
             raise
         _print_error("interrupted")
         return 130
-    except BrokenPipeError:
-        # ``curveview report | head``: the reader went away; say nothing more.
-        _silence_stdout()
-        return EXIT_OK
     except Exception as error:
         if debug:
             raise
@@ -413,6 +419,12 @@ def _select(document: Document, patterns: list[str] | None, where: str) -> list[
     return chosen
 
 
+def _check_output_folder(path: str | Path) -> None:
+    folder = Path(path).parent
+    if not folder.is_dir():
+        raise CliError(f"{path}: cannot write: the folder {folder} does not exist")
+
+
 def _names_preview(document: Document, limit: int = 8) -> str:
     names = document.names
     if not names:
@@ -602,6 +614,7 @@ def _run_convert(args: argparse.Namespace) -> int:
         raise FormatError(
             args.output, f"{spec.description} cannot be written; write one of {writable}"
         )
+    _check_output_folder(args.output)
     document = load(args.input)
     curves = _select(document, args.curve, args.input)
     fps = document.fps
@@ -941,6 +954,7 @@ def _run_render(args: argparse.Namespace) -> int:
     output = Path(args.output)
     if output.suffix.lower() != ".png":
         raise CliError(f"{output}: render writes a PNG; give an output name ending in .png")
+    _check_output_folder(output)
     document = load(args.file) if args.file else demo_document()
     if args.curve is not None and args.curve not in document.names:
         raise CliError(

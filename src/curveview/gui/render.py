@@ -25,15 +25,16 @@ import html
 import math
 import os
 import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from curveview.bridge import Report, compare, to_houdini, to_maya
-from curveview.document import Curve, Document
+from curveview.document import Curve, Document, FormatError
 from curveview.formats import atomic_write
-from curveview.houdini import HoudiniChannel
+from curveview.houdini import HoudiniChannel, UnevaluatedExpressionWarning
 from curveview.maya import SPAN_CURVE, MayaCurve
 
 # -- palette (Okabe & Ito, 2008) -----------------------------------------------------
@@ -114,7 +115,10 @@ def render_png(
         if not image.save(str(tmp), "PNG"):
             raise OSError(f"Qt could not write a PNG to {tmp}")
 
-    atomic_write(path, write)
+    try:
+        atomic_write(path, write)
+    except OSError as error:  # e.g. the folder does not exist (before the temporary file is made)
+        raise FormatError(path, f"cannot write: {error.strerror or error}") from error
 
 
 def render_image(document: Document, curve: Curve, width: int, height: int) -> Any:
@@ -222,27 +226,37 @@ def _build_widget(document: Document, curve: Curve, width: int, height: int) -> 
     strip.setLabel("left", "|Maya − Houdini|" if height >= 700 else "|M − H|")
     strip.setLabel("bottom", "frame")
     layout.addWidget(strip, 2)
+    strip.setMinimumHeight(max(110, height // 5))
 
-    reasons = QLabel(_reasons_html(report, max_lines=max(2, (height // 5) // (font_px + 6))))
+    # Each reason takes about two lines below ~1200 px wide, one above.
+    per_reason = (font_px + 5) * (2 if width < 1200 else 1)
+    reasons = QLabel(_reasons_html(report, max_lines=max(1, (height // 6) // per_reason)))
     reasons.setStyleSheet(f"font-size: {font_px}px;")
     reasons.setWordWrap(True)
     layout.addWidget(reasons)
 
     s0, s1 = (x0 - 1.0) / fps, (x1 - 1.0) / fps
-    seconds = (frames - 1.0) / fps
+    # The plots show the whole framed range: the comparison grid, plus the hold or
+    # extrapolation out to the edges.
+    grid = _plot_grid(frames, x0, x1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UnevaluatedExpressionWarning)
+        maya_values = maya.evaluate(grid)
+        houdini_values = channel.evaluate(grid)
+    seconds = (grid - 1.0) / fps
     _shade(pg, maya_plot, report, y0, y1, 18, to_x=lambda f: f)
     _shade(pg, houdini_plot, report, y0, y1, 18, to_x=lambda f: (f - 1.0) / fps)
 
     # Maya plot: the Houdini overlay, the Maya curve, handles, keys
     maya_plot.plot(
-        frames,
-        report.houdini_values,
+        grid,
+        houdini_values,
         pen=_pen(pg, HOUDINI_COLOUR, 1.2, alpha=150, dash=True),
         connect="finite",
         antialias=True,
     )
     maya_plot.plot(
-        frames, report.maya_values, pen=_pen(pg, MAYA_COLOUR, 2.2), connect="finite", antialias=True
+        grid, maya_values, pen=_pen(pg, MAYA_COLOUR, 2.2), connect="finite", antialias=True
     )
     if maya_handles is not None:
         _draw_handles(pg, maya_plot, *maya_handles, MAYA_COLOUR)
@@ -250,14 +264,14 @@ def _build_widget(document: Document, curve: Curve, width: int, height: int) -> 
 
     houdini_plot.plot(
         seconds,
-        report.maya_values,
+        maya_values,
         pen=_pen(pg, MAYA_COLOUR, 1.2, alpha=150, dash=True),
         connect="finite",
         antialias=True,
     )
     houdini_plot.plot(
         seconds,
-        report.houdini_values,
+        houdini_values,
         pen=_pen(pg, HOUDINI_COLOUR, 2.2),
         connect="finite",
         antialias=True,
@@ -316,6 +330,7 @@ def _build_widget(document: Document, curve: Curve, width: int, height: int) -> 
         to_x=lambda f: f,
         labels=True,
         width_px=width - 2 * margin - 70,
+        font_px=font_px,
     )
     strip.plot(
         frames,
@@ -342,22 +357,56 @@ def _build_widget(document: Document, curve: Curve, width: int, height: int) -> 
                 brush=pg.mkBrush(DIFFERENCE_COLOUR),
             )
         )
-    label = pg.TextItem(
-        html=(
-            f"<span style='color:{TEXT_COLOUR}; font-size:{font_px}px; background-color:{PLOT_BACKGROUND}'>"
-            f"largest |Maya − Houdini| = <b style='color:{DIFFERENCE_COLOUR}'>{_fmt(report.max_abs_error)}</b>"
-            f" at frame <b>{report.at_frame:g}</b></span>"
-        ),
-        anchor=(1.0, 0.0),
-    )
-    label.setPos(x1, d1)
-    label.setZValue(20)
-    strip.addItem(label)
+    strip.setTitle(_strip_title(report, font_px), size=f"{font_px}px")
     strip.setXRange(x0, x1, padding=0)
-    strip.setYRange(-0.04 * d1, d1, padding=0)
+    strip.setYRange(-0.12 * d1, d1, padding=0)
+    strip.getAxis("left").setTicks([_strip_ticks(d1, many=height >= 700)])
+    strip.getAxis("left").setStyle(hideOverlappingLabels=False)
     for plot in (maya_plot, houdini_plot, strip):
         plot.getAxis("left").setWidth(int(4.8 * font_px) + 16)
     return root
+
+
+def _plot_grid(frames: Any, x0: float, x1: float) -> Any:
+    """The comparison grid with samples out to ``x0`` and ``x1`` (16 a frame, at most 2000 a side)."""
+    if not frames.size:
+        return np.linspace(x0, x1, 64)
+    left_n = int(min(2000, max(2, 16 * (frames[0] - x0))))
+    right_n = int(min(2000, max(2, 16 * (x1 - frames[-1]))))
+    left = np.linspace(x0, frames[0], left_n, endpoint=False)
+    right = np.linspace(frames[-1], x1, right_n + 1)[1:]
+    return np.concatenate([left, frames, right])
+
+
+def _strip_ticks(top: float, many: bool) -> list[tuple[float, str]]:
+    """Ticks for the strip's value axis: 0 and round steps below ``top`` (at most 2 or 4)."""
+    limit = 4 if many else 2
+    exponent = math.floor(math.log10(top))
+    for step in (10.0**exponent * m for m in (0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0)):
+        if math.floor(top / step) <= limit:
+            break
+    count = max(1, math.floor(top / step * (1 + 1e-9)))
+    return [(0.0, "0")] + [(k * step, f"{k * step:.3g}") for k in range(1, count + 1)]
+
+
+def _strip_title(report: Report, font_px: int) -> str:
+    text = (
+        f"<span style='color:{TEXT_COLOUR}'>largest |Maya − Houdini| = "
+        f"<b style='color:{DIFFERENCE_COLOUR}'>{_fmt(report.max_abs_error)}</b>"
+        f" at frame <b>{report.at_frame:g}</b></span>"
+    )
+    gaps = [
+        s for s in report.segments if any(r.code == "unevaluated_expression" for r in s.reasons)
+    ]
+    if gaps:
+        where = ", ".join(f"{s.start_frame:g}–{s.end_frame:g}" for s in gaps[:3]) + (
+            " …" if len(gaps) > 3 else ""
+        )
+        text += (
+            f"<span style='color:{SHADE_COLOUR_HEX}'> · Houdini not evaluated on frames {where} "
+            "(expression): no difference there</span>"
+        )
+    return text
 
 
 def _title(name: str, colour: str, detail: str) -> str:
@@ -384,7 +433,7 @@ def _header_html(
     return (
         f"<b>{html.escape(curve.name or '(unnamed)')}</b>"
         f" <span style='color:{DIM_TEXT_COLOUR}'>— {html.escape(source)}, curve {index + 1} of {len(document.curves)}"
-        f" · {len(curve.keys)} keys · {maya.fps:g} fps · {direction} · {weighted}"
+        f" · {len(curve.keys)} key{'' if len(curve.keys) == 1 else 's'} · {maya.fps:g} fps · {direction} · {weighted}"
         f" · {n_off} of {len(report.segments)} segments not exact</span>"
         f" &nbsp; <span style='color:{MAYA_COLOUR}'>━ Maya</span>"
         f" &nbsp;<span style='color:{HOUDINI_COLOUR}'>━ Houdini</span>"
@@ -446,6 +495,14 @@ def _value_range(
     return lo - 0.08 * span, hi + 0.08 * span
 
 
+def _pixel_font(px: int) -> Any:
+    from PySide6.QtGui import QFont
+
+    font = QFont()
+    font.setPixelSize(max(9, px))
+    return font
+
+
 def _plot(pg: Any, font_px: int) -> Any:
     from PySide6.QtGui import QFont
 
@@ -489,6 +546,7 @@ def _shade(
     to_x: Any,
     labels: bool = False,
     width_px: float = 0.0,
+    font_px: int = 12,
 ) -> None:
     """Shade the non-exact segments; in the strip, write their reason codes on them."""
     frames = report.frames
@@ -501,8 +559,9 @@ def _shade(
             values=(a, b), movable=False, brush=pg.mkBrush(*SHADE_COLOUR, alpha), pen=pg.mkPen(None)
         )
         region.setZValue(-10)
+        edge = pg.mkPen((*SHADE_COLOUR, min(255, 3 * alpha)), width=1)
         for line in region.lines:
-            line.setPen(pg.mkPen(None))
+            line.setPen(edge)
         plot.addItem(region)
         if labels:
             tag = _segment_tag(s)
@@ -513,10 +572,11 @@ def _shade(
                 f"{tag}: {codes[0]}…" if codes else tag,
                 tag,
             ]
-            text = next((c for c in candidates if 7.0 * len(c) <= px), None)
+            text = next((c for c in candidates if 0.62 * (font_px - 2) * len(c) <= px), None)
             if text is None:
                 continue
             item = pg.TextItem(text, color=SHADE_COLOUR, anchor=(0.0, 0.0))
+            item.setFont(_pixel_font(font_px - 2))
             item.setPos(a, y1)
             plot.addItem(item)
 
