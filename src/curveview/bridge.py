@@ -482,13 +482,44 @@ def compare(
             _infinity_segment(-1, all_frames, diff, mask, curve.pre_infinity, channel.before)
         )
     if n > 1:
-        span = np.clip(np.searchsorted(curve.frames, all_frames, side="right") - 1, 0, n - 2)
-        inside = (all_frames >= frames[0]) & (all_frames <= frames[-1])
+        # Per-segment largest difference and its frame, in one vectorised pass:
+        # the keyed part of the grid is sorted, so each segment is a contiguous run.
+        first_inside = len(pre_frames)
+        grid = all_frames[first_inside : first_inside + len(frames)]
+        grid_diff = diff[first_inside : first_inside + len(frames)]
+        span = np.clip(np.searchsorted(curve.frames, grid, side="right") - 1, 0, n - 2)
+        starts = np.searchsorted(span, np.arange(n - 1), side="left")
+        finite_diff = np.where(np.isfinite(grid_diff), grid_diff, -1.0)
+        seg_max = np.maximum.reduceat(finite_diff, starts)
+        positions = np.where(finite_diff == seg_max[span], np.arange(grid.size), grid.size)
+        seg_at = grid[np.minimum(np.minimum.reduceat(positions, starts), grid.size - 1)]
+        seg_err = np.where(seg_max < 0.0, np.nan, seg_max)
+        detail = (
+            _segments_needing_detail(curve, channel, keys_match)
+            | (seg_err > tolerance)
+            | np.isnan(seg_err)
+        )
+        kinds = curve.span_kinds
+        functions = [k.function for k in channel.keys] if keys_match else ["?"] * n
         for i in range(n - 1):
-            mask = inside & (span == i)
-            segments.append(
-                _curve_segment(curve, channel, i, all_frames, diff, mask, keys_match, tolerance)
-            )
+            err_i, at_i = float(seg_err[i]), float(seg_at[i])
+            if detail[i]:
+                segments.append(
+                    _curve_segment(curve, channel, i, err_i, at_i, keys_match, tolerance)
+                )
+            else:
+                segments.append(
+                    SegmentReport(
+                        i,
+                        curve.keys[i].frame,
+                        curve.keys[i + 1].frame,
+                        SPAN_KIND_NAMES[int(kinds[i])],
+                        functions[i],
+                        err_i,
+                        at_i,
+                        (),
+                    )
+                )
     elif n == 1:
         mask = all_frames == frames[0]
         err, at = _max_at(diff, all_frames, mask)
@@ -581,17 +612,79 @@ def _rel_diff(a: float, b: float) -> float:
     return abs(a - b) / max(1.0, abs(a), abs(b))
 
 
+def _segments_needing_detail(
+    curve: MayaCurve, channel: HoudiniChannel, keys_match: bool
+) -> NDArray[np.bool_]:
+    """Per segment: whether any of SEMANTICS §2's cases may apply (vectorised pre-check).
+
+    Only these segments go through :func:`_curve_segment`, which writes the reasons;
+    the rest are exact by construction and need no message.
+    """
+    n = len(curve.keys)
+    if not keys_match:
+        return np.ones(n - 1, dtype=bool)
+    tan = curve.tangents
+    kinds = curve.span_kinds
+    flag = (kinds != SPAN_CURVE) | curve.regressing
+    flag |= np.abs(tan.out_angle[:-1]) >= VERTICAL_LIMIT_DEGREES
+    flag |= np.abs(tan.in_angle[1:]) >= VERTICAL_LIMIT_DEGREES
+    reconstructed_out = np.array(
+        [k.out_type in RECONSTRUCTED_TYPES and k.out_angle is None for k in curve.keys]
+    )
+    reconstructed_in = np.array(
+        [k.in_type in RECONSTRUCTED_TYPES and k.in_angle is None for k in curve.keys]
+    )
+    flag |= reconstructed_out[:-1] | reconstructed_in[1:]
+    names = channel.functions
+    expected = np.array(
+        ["bezier" if k == SPAN_CURVE else _SPAN_FUNCTION[int(k)].rstrip("()") for k in kinds]
+    )
+    got = np.array([name if name is not None else "" for name in names])
+    flag |= got != expected
+    untied = np.array([k.in_value is not None and k.in_value != k.value for k in channel.keys])
+    flag |= untied[:-1]
+    # Tangent numbers against the seed's conversion of Maya's resolved tangents.
+    fps = curve.fps
+    out_angle = np.clip(tan.out_angle, -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES)
+    in_angle = np.clip(tan.in_angle, -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES)
+    h_in_acc, h_out_acc = channel.accels
+    h_out_slope = np.array([k.out_slope for k in channel.keys])
+    h_in_slope = np.array([k.in_slope for k in channel.keys])
+    if curve.weighted:
+        want_out_slope, want_out_acc = maya_to_houdini(out_angle, tan.out_weight, fps)
+        want_in_slope, want_in_acc = maya_to_houdini(in_angle, tan.in_weight, fps)
+    else:
+        dt = np.diff(curve.seconds)
+        want_out_slope = fps * np.tan(np.radians(out_angle))
+        want_in_slope = fps * np.tan(np.radians(in_angle))
+        want_out_acc = np.concatenate([default_accel(dt, want_out_slope[:-1]), [np.nan]])
+        want_in_acc = np.concatenate([[np.nan], default_accel(dt, want_in_slope[1:])])
+
+    def off(a: FloatArray, b: FloatArray) -> NDArray[np.bool_]:
+        return np.asarray(np.abs(a - b) > 1e-9 * np.maximum(1.0, np.maximum(np.abs(a), np.abs(b))))
+
+    curve_span = kinds == SPAN_CURVE
+    flag |= curve_span & (
+        off(h_out_slope[:-1], want_out_slope[:-1]) | off(h_in_slope[1:], want_in_slope[1:])
+    )
+    bezier = got == "bezier"
+    flag |= (
+        curve_span
+        & bezier
+        & (off(h_out_acc[:-1], want_out_acc[:-1]) | off(h_in_acc[1:], want_in_acc[1:]))
+    )
+    return np.asarray(flag)
+
+
 def _curve_segment(
     curve: MayaCurve,
     channel: HoudiniChannel,
     i: int,
-    frames: FloatArray,
-    diff: FloatArray,
-    mask: NDArray[np.bool_],
+    err: float,
+    at: float,
     keys_match: bool,
     tolerance: float,
 ) -> SegmentReport:
-    err, at = _max_at(diff, frames, mask)
     kind = int(curve.span_kinds[i])
     left, right = curve.keys[i], curve.keys[i + 1]
     where = f"frames {left.frame:g}-{right.frame:g}"

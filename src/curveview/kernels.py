@@ -19,6 +19,7 @@ the working set in cache.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -51,8 +52,6 @@ class SpanPolys:
         True where ``u = s`` (the time polynomial is the identity).
     all_identity
         True when no span needs a time solve.
-    table
-        ``(n_spans, TABLE_INTERVALS + 1)``: ``u`` at ``s = j / TABLE_INTERVALS``.
     """
 
     t0: FloatArray
@@ -66,7 +65,20 @@ class SpanPolys:
     c3: FloatArray
     identity: NDArray[np.bool_]
     all_identity: bool
-    table: FloatArray
+
+    @cached_property
+    def table(self) -> FloatArray:
+        """``(n_spans, TABLE_INTERVALS + 1)``: ``u`` at ``s = j / TABLE_INTERVALS``.
+
+        Built on first use (only the sorted, many-samples-per-span path needs it),
+        in one vectorised solve over every span that needs one.
+        """
+        m = self.t0.shape[0]
+        table = np.tile(np.linspace(0.0, 1.0, TABLE_INTERVALS + 1), (m, 1))
+        solve = ~self.identity
+        if np.any(solve):
+            table[solve] = build_table(self.a1[solve], self.a2[solve], self.a3[solve])
+        return table
 
 
 def bezier_time_coeffs(a: FloatArray, b: FloatArray) -> FloatArray:
@@ -243,10 +255,15 @@ def eval_spans(polys: SpanPolys, span: NDArray[np.intp], seconds: FloatArray) ->
             if np.any(solve):
                 sub = idx[solve]
                 s_sub = np.clip(s[solve], 0.0, 1.0)
-                guess = _table_guess(polys.table[sub], s_sub)
+                # Few samples per span on this path: start from u = s rather than build tables.
                 u = s.copy()
                 u[solve] = solve_time(
-                    polys.a1.take(sub), polys.a2.take(sub), polys.a3.take(sub), s_sub, guess
+                    polys.a1.take(sub),
+                    polys.a2.take(sub),
+                    polys.a3.take(sub),
+                    s_sub,
+                    s_sub.copy(),
+                    newton_steps=8,
                 )
         out[start:stop] = (
             (polys.c3.take(idx) * u + polys.c2.take(idx)) * u + polys.c1.take(idx)
@@ -316,13 +333,8 @@ def make_polys(
     value_coeffs: FloatArray,
     identity: NDArray[np.bool_],
 ) -> SpanPolys:
-    """Pack per-span coefficients into a :class:`SpanPolys`, building the lookup tables."""
-    m = t0.shape[0]
+    """Pack per-span coefficients into a :class:`SpanPolys` (lookup tables are built on first use)."""
     a1, a2, a3 = (np.ascontiguousarray(time_coeffs[:, j]) for j in range(3))
-    table = np.tile(np.linspace(0.0, 1.0, TABLE_INTERVALS + 1), (m, 1))
-    solve = ~identity
-    if np.any(solve):
-        table[solve] = build_table(a1[solve], a2[solve], a3[solve])
     c0, c1, c2, c3 = (np.ascontiguousarray(value_coeffs[:, j]) for j in range(4))
     return SpanPolys(
         t0=np.ascontiguousarray(t0, dtype=np.float64),
@@ -336,7 +348,6 @@ def make_polys(
         c3=c3,
         identity=np.ascontiguousarray(identity),
         all_identity=bool(np.all(identity)),
-        table=table,
     )
 
 
