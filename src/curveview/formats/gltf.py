@@ -588,8 +588,8 @@ class _Reader:
         if np.any(np.diff(seconds) <= 0):
             i = int(np.argmax(np.diff(seconds) <= 0)) + 1
             raise self._error(
-                f"{where}.input -> accessors[{sampler.input}]: time {i} ({seconds[i]!r} s) does not come after "
-                f"time {i - 1} ({seconds[i - 1]!r} s); expected strictly increasing times"
+                f"{where}.input -> accessors[{sampler.input}]: time {i} ({float(seconds[i])!r} s) does not come after "
+                f"time {i - 1} ({float(seconds[i - 1])!r} s); expected strictly increasing times"
             )
         out_acc = self.gltf.accessors[sampler.output]
         expected_type, allowed = _PATHS[path]

@@ -1,0 +1,255 @@
+"""Fuzz every reader with mutated corpus files: a valid Document or a FormatError, quickly.
+
+Each registered format that has files in ../shared/corpus (maya/, houdini/, fbx/)
+gets its own hypothesis test; curveview JSON and glTF, which the corpus lacks, are
+seeded with files written here (JSON from two corpus files, glTF with pygltflib).  An input is one corpus file of that format,
+mutated once or a few times (bytes flipped, the file truncated, byte runs
+inserted or deleted, number text replaced with garbage, NaN, infinities or
+huge values), written to a temporary file with the original suffix and read
+with :func:`curveview.load`.  The reader must either return a Document whose
+curves are all MayaCurve/HoudiniChannel objects that evaluate without raising,
+or raise :class:`curveview.FormatError`; any other exception fails, and so does
+an input that takes longer than the deadline (2 s).
+
+``EXAMPLES_PER_FORMAT`` (250) x 9 formats is 2,250 inputs per run
+(``CURVEVIEW_FUZZ_EXAMPLES`` overrides it, e.g. for a longer local run).
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import re
+import warnings
+from datetime import timedelta
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import curveview as cv
+from curveview.formats import FORMATS, FormatSpec
+
+FORMAT_NAMES = [spec.name for spec in FORMATS]
+#: Inputs per format: 9 formats (ma, anim, atom, hip, chn, hscript, fbx, gltf, json) x 250.
+EXAMPLES_PER_FORMAT = int(os.environ.get("CURVEVIEW_FUZZ_EXAMPLES", "250"))
+DEADLINE = timedelta(seconds=2)
+FRAMES = np.array([-10.0, 0.0, 1.0, 7.5, 24.0, 1000.0])
+
+NUMBER = re.compile(rb"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
+REPLACEMENTS = [
+    b"nan",
+    b"NaN",
+    b"-nan",
+    b"inf",
+    b"-inf",
+    b"Infinity",
+    b"1e999",
+    b"-1e309",
+    b"1e308",
+    b"-1.7976931348623157e308",
+    b"9" * 400,
+    b"1e-400",
+    b"0x1F",
+    b"1.2.3",
+    b"--5",
+    b"",
+    b"abc",
+    b"0",
+    b"-0",
+    b"4294967296",
+    b"-2147483649",
+    b"1e",
+    b".",
+    b"\x00",
+    b"\xff\xfe",
+]
+
+
+def _spec(name: str) -> FormatSpec:
+    return next(spec for spec in FORMATS if spec.name == name)
+
+
+def _corpus_files(corpus: Path, name: str) -> list[Path]:
+    spec = _spec(name)
+    return sorted(
+        path
+        for folder in ("maya", "houdini", "fbx")
+        for path in (corpus / folder).glob("*")
+        if path.suffix.lower() in spec.suffixes
+    )
+
+
+def _generated_seeds(corpus: Path, name: str, folder: Path) -> list[Path]:
+    """Seed files for the formats the corpus has none of: curveview JSON and glTF."""
+    if name == "json":
+        from curveview.formats import json_doc
+
+        seeds = []
+        for source in (
+            "fbx/ufbx_maya_interpolation_modes_7500_ascii.fbx",
+            "houdini/sidefxlabs_dembones_sphere1.chn",
+        ):
+            path = folder / f"seed_{Path(source).stem}.json"
+            json_doc.write(cv.load(corpus / source), path)
+            seeds.append(path)
+        return seeds
+    if name == "gltf":
+        return [_gltf_seed(folder, glb=False), _gltf_seed(folder, glb=True)]
+    return []
+
+
+def _gltf_seed(folder: Path, glb: bool) -> Path:
+    """A glTF with LINEAR translation, CUBICSPLINE rotation and STEP morph weights."""
+    import base64
+
+    import pygltflib
+
+    times = np.array([0.0, 0.5, 1.0, 2.0], dtype=np.float32)
+    translation = np.array([[0, 0, 0], [1, 2, 3], [2, 0, 1], [0, 1, 0]], dtype=np.float32)
+    rotation = np.tile(np.array([0.1, 0.0, 0.2, 1.0], dtype=np.float32), (12, 1))
+    weights = np.array([0.0, 1.0, 0.5, 0.5, 1.0, 0.0, 0.25, 0.75], dtype=np.float32)
+    parts = [times, translation, rotation, weights]
+    blob = b"".join(p.tobytes() for p in parts)
+    offsets = np.cumsum([0] + [p.nbytes for p in parts])
+    views = [
+        pygltflib.BufferView(buffer=0, byteOffset=int(offsets[i]), byteLength=int(parts[i].nbytes))
+        for i in range(4)
+    ]
+    accessors = [
+        pygltflib.Accessor(bufferView=0, componentType=5126, count=4, type="SCALAR"),
+        pygltflib.Accessor(bufferView=1, componentType=5126, count=4, type="VEC3"),
+        pygltflib.Accessor(bufferView=2, componentType=5126, count=12, type="VEC4"),
+        pygltflib.Accessor(bufferView=3, componentType=5126, count=8, type="SCALAR"),
+    ]
+    samplers = [
+        pygltflib.AnimationSampler(input=0, output=1, interpolation="LINEAR"),
+        pygltflib.AnimationSampler(input=0, output=2, interpolation="CUBICSPLINE"),
+        pygltflib.AnimationSampler(input=0, output=3, interpolation="STEP"),
+    ]
+    channels = [
+        pygltflib.AnimationChannel(
+            sampler=i, target=pygltflib.AnimationChannelTarget(node=0, path=p)
+        )
+        for i, p in enumerate(["translation", "rotation", "weights"])
+    ]
+    document = pygltflib.GLTF2(
+        nodes=[pygltflib.Node(name="Cube")],
+        buffers=[pygltflib.Buffer(byteLength=len(blob))],
+        bufferViews=views,
+        accessors=accessors,
+        animations=[pygltflib.Animation(name="fuzz", samplers=samplers, channels=channels)],
+    )
+    if glb:
+        path = folder / "seed.glb"
+        document.set_binary_blob(blob)
+        document.save_binary(str(path))
+    else:
+        path = folder / "seed.gltf"
+        document.buffers[0].uri = (
+            "data:application/octet-stream;base64," + base64.b64encode(blob).decode()
+        )
+        document.save_json(str(path))
+    return path
+
+
+@st.composite
+def mutations(draw: st.DrawFn, data: bytes) -> bytes:
+    """One to three mutations of ``data``."""
+    out = bytearray(data)
+    for _ in range(draw(st.integers(1, 3))):
+        kind = draw(st.sampled_from(["flip", "truncate", "insert", "delete", "number", "number"]))
+        size = len(out)
+        if kind == "flip" and size:
+            for _ in range(draw(st.integers(1, 8))):
+                i = draw(st.integers(0, size - 1))
+                out[i] ^= draw(st.integers(1, 255))
+        elif kind == "truncate":
+            del out[draw(st.integers(0, size)) :]
+        elif kind == "insert":
+            i = draw(st.integers(0, size))
+            run = draw(st.one_of(st.binary(min_size=1, max_size=64), st.sampled_from(REPLACEMENTS)))
+            out[i:i] = run * draw(st.integers(1, 4))
+        elif kind == "delete" and size:
+            i = draw(st.integers(0, size - 1))
+            del out[i : i + draw(st.integers(1, 256))]
+        elif kind == "number":
+            numbers = list(NUMBER.finditer(out))
+            if numbers:
+                for _ in range(draw(st.integers(1, 4))):
+                    match = numbers[draw(st.integers(0, len(numbers) - 1))]
+                    out[match.start() : match.end()] = draw(st.sampled_from(REPLACEMENTS))
+                    numbers = list(NUMBER.finditer(out))
+                    if not numbers:
+                        break
+    return bytes(out)
+
+
+def _check(path: Path) -> None:
+    """A valid Document, or a FormatError; anything else propagates and fails the test."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            document = cv.load(path)
+            assert isinstance(document, cv.Document)
+            for curve in document.curves:
+                assert isinstance(curve, (cv.MayaCurve, cv.HoudiniChannel)), type(curve)
+                assert isinstance(curve.name, str)
+                values = curve.evaluate(FRAMES)
+                assert values.shape == FRAMES.shape
+    except cv.FormatError as error:
+        assert error.path == str(path)
+        assert error.message
+
+
+@pytest.mark.parametrize("name", FORMAT_NAMES)
+def test_mutated_corpus_files(
+    corpus: Path, tmp_path_factory: pytest.TempPathFactory, name: str
+) -> None:
+    spec = _spec(name)
+    try:
+        importlib.import_module(f"curveview.formats.{spec.module}")
+    except ModuleNotFoundError:
+        pytest.skip(f"the {name} reader (curveview.formats.{spec.module}) is not written yet")
+    folder = tmp_path_factory.mktemp(f"fuzz_{name}")
+    files = _corpus_files(corpus, name) or _generated_seeds(corpus, name, folder)
+    if not files:
+        pytest.skip(f"no {name} file in the corpus to mutate")
+    originals = [path.read_bytes() for path in files]
+    # The unmutated files must load.
+    for path in files:
+        cv.load(path)
+
+    @settings(
+        max_examples=EXAMPLES_PER_FORMAT,
+        deadline=DEADLINE,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    )
+    @given(st.data())
+    def fuzz(data: st.DataObject) -> None:
+        calls.append(1)
+        index = data.draw(st.integers(0, len(files) - 1), label="file")
+        mutated = data.draw(mutations(originals[index]), label="mutated bytes")
+        path = folder / f"input{files[index].suffix}"
+        path.write_bytes(mutated)
+        _check(path)
+
+    calls: list[int] = []
+    fuzz()
+    assert len(calls) >= EXAMPLES_PER_FORMAT
+
+
+def test_mutations_change_the_input() -> None:
+    """The mutation strategy really produces different bytes (so the fuzz test can fail)."""
+    data = b'setAttr -s 3 ".ktv[0:2]"  1 0.5 12 2.25 24 -3;\n' * 4
+    seen: set[bytes] = set()
+
+    @settings(max_examples=60, deadline=None)
+    @given(mutations(data))
+    def collect(mutated: bytes) -> None:
+        seen.add(mutated)
+
+    collect()
+    assert len(seen - {data}) >= 30
