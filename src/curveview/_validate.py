@@ -9,6 +9,8 @@ from typing import Any
 
 def finite(value: Any, what: str) -> float:
     """Return ``value`` as a finite float, or raise ``ValueError`` naming ``what``."""
+    if type(value) is float and math.isfinite(value):
+        return value
     if isinstance(value, bool):
         raise ValueError(f"{what} must be a number, got {value!r}")
     try:
@@ -40,6 +42,8 @@ def choice(
 ) -> str:
     """Return ``value`` if it is one of ``allowed`` (after ``aliases``), else raise ``ValueError``."""
     allowed = tuple(allowed)
+    if value in allowed:
+        return str(value)
     if isinstance(value, str):
         key = value.strip()
         if aliases and key in aliases:

@@ -100,15 +100,17 @@ class HoudiniKey:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         set_(self, "frame", finite(self.frame, "key frame"))
-        where = f"key at frame {self.frame:g}"
-        set_(self, "value", finite(self.value, f"{where}: value"))
-        set_(self, "in_slope", finite(self.in_slope, f"{where}: in_slope"))
-        set_(self, "out_slope", finite(self.out_slope, f"{where}: out_slope"))
-        set_(self, "in_accel", optional_length(self.in_accel, f"{where}: in_accel"))
-        set_(self, "out_accel", optional_length(self.out_accel, f"{where}: out_accel"))
-        set_(self, "in_value", optional_finite(self.in_value, f"{where}: in_value"))
-        if not isinstance(self.function, str):
-            raise ValueError(f"{where}: function must be a string, got {self.function!r}")
+        try:
+            set_(self, "value", finite(self.value, "value"))
+            set_(self, "in_slope", finite(self.in_slope, "in_slope"))
+            set_(self, "out_slope", finite(self.out_slope, "out_slope"))
+            set_(self, "in_accel", optional_length(self.in_accel, "in_accel"))
+            set_(self, "out_accel", optional_length(self.out_accel, "out_accel"))
+            set_(self, "in_value", optional_finite(self.in_value, "in_value"))
+            if not isinstance(self.function, str):
+                raise ValueError(f"function must be a string, got {self.function!r}")
+        except ValueError as error:
+            raise ValueError(f"key at frame {self.frame:g}: {error}") from None
 
     @property
     def entering_value(self) -> float:

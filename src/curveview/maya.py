@@ -98,19 +98,21 @@ class MayaKey:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         set_(self, "frame", finite(self.frame, "key frame"))
-        where = f"key at frame {self.frame:g}"
-        set_(self, "value", finite(self.value, f"{where}: value"))
-        set_(self, "in_type", choice(self.in_type, TANGENT_TYPES, f"{where}: in tangent type"))
-        set_(self, "out_type", choice(self.out_type, TANGENT_TYPES, f"{where}: out tangent type"))
-        for side in ("in", "out"):
-            angle = optional_finite(getattr(self, f"{side}_angle"), f"{where}: {side}_angle")
-            if angle is not None and abs(angle) > 90.0:
-                raise ValueError(
-                    f"{where}: {side}_angle must be within [-90, 90] degrees, got {angle!r}"
-                )
-            set_(self, f"{side}_angle", angle)
-            weight = optional_length(getattr(self, f"{side}_weight"), f"{where}: {side}_weight")
-            set_(self, f"{side}_weight", weight)
+        try:
+            set_(self, "value", finite(self.value, "value"))
+            set_(self, "in_type", choice(self.in_type, TANGENT_TYPES, "in tangent type"))
+            set_(self, "out_type", choice(self.out_type, TANGENT_TYPES, "out tangent type"))
+            for side in ("in", "out"):
+                angle = optional_finite(getattr(self, f"{side}_angle"), f"{side}_angle")
+                if angle is not None and abs(angle) > 90.0:
+                    raise ValueError(
+                        f"{side}_angle must be within [-90, 90] degrees, got {angle!r}"
+                    )
+                set_(self, f"{side}_angle", angle)
+                weight = optional_length(getattr(self, f"{side}_weight"), f"{side}_weight")
+                set_(self, f"{side}_weight", weight)
+        except ValueError as error:
+            raise ValueError(f"key at frame {self.frame:g}: {error}") from None
 
 
 @dataclass(frozen=True)
