@@ -30,11 +30,11 @@ with :func:`curveview.bridge.to_houdini`).  Grammar notes and limits are in
 
 from __future__ import annotations
 
-import bisect
 import math
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from itertools import chain
 from pathlib import Path
 from typing import Any
 
@@ -59,9 +59,9 @@ FRAME_SNAP = 1e-9
 # A token: a double-quoted string (\" escapes) standing alone, a lone stray quote
 # (an error), or any other run of non-blank characters.
 _TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"(?=\s|\Z)|"|[^\s"]\S*')
+_BLANK = re.compile(r"\s+")
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _NUMBER_RE = re.compile(_NUMBER)
-_NUMBER_LINES = re.compile(rf"(?:{_NUMBER}\n)*{_NUMBER}")
 _UNESCAPE = re.compile(r'\\(["\\])')
 _NAME = re.compile(r"^[A-Za-z_][\w:.]*$")
 _NUM_TOKEN = r"[^\s{}=\"]\S*"
@@ -138,32 +138,37 @@ class TextSource:
 
 
 # ---------------------------------------------------------------------------
-# raw parse tree: numbers are kept as slots into one bulk-converted array
+# raw parse tree: numbers stay text until one bulk conversion per block
+
+# Numeric fields of a segment, in row order.
+_ROW = ("length", "value[0]", "value[1]", "slope[0]", "slope[1]", "accel[0]", "accel[1]")
+_PAIR_COLUMN = {"value": 1, "slope": 3, "accel": 5}
+_CHANNEL_WORDS = ("lefttype", "righttype", "flags", "defaultString", "defaultstring")
+
+
+class _RelocateError(Exception):
+    """A fault was found in a segment read by the fast path; parse again to locate it."""
 
 
 @dataclass
 class _RawSegment:
-    tok: int
-    length: int = -1
-    value: tuple[int, int] | None = None
-    slope: tuple[int, int] | None = None
-    accel: tuple[int, int] | None = None
-    expr: str | None = None
+    pos: int
+    numbers: tuple[str | None, ...]
+    expr: str
     language: str | None = None
     options: list[str] | None = None
-    options_tok: int = -1
+    options_pos: int = -1
+    number_pos: tuple[int, ...] | None = None  # known for segments read token by token
     extra: list[list[Any]] = field(default_factory=list)
-    seen: set[str] = field(default_factory=set)
 
 
 @dataclass
 class _RawChannel:
     name: str
-    tok: int
-    default: int = -1
-    start: int = -1
+    pos: int
+    default: tuple[str, int] | None = None
+    start: tuple[str, int] | None = None
     words: dict[str, str] = field(default_factory=dict)
-    word_toks: dict[str, int] = field(default_factory=dict)
     extra: list[list[Any]] = field(default_factory=list)
     segments: list[_RawSegment] = field(default_factory=list)
     seen: set[str] = field(default_factory=set)
@@ -173,7 +178,7 @@ def unescape(token: str) -> str:
     """The text of a bare or double-quoted token: quotes removed, ``\\"`` and ``\\\\`` unescaped."""
     if len(token) >= 2 and token[0] == '"' and token[-1] == '"':
         token = token[1:-1]
-    return _UNESCAPE.sub(r"\1", token)
+    return _UNESCAPE.sub(r"\1", token) if "\\" in token else token
 
 
 def quote_expression(expression: str) -> str:
@@ -183,246 +188,282 @@ def quote_expression(expression: str) -> str:
     Houdini writes ``chs(\\"../file\\")``.
     """
     escaped = expression.replace("\\", "\\\\").replace('"', '\\"')
-    if escaped and not re.search(r"[\s{}]", escaped) and not escaped.startswith('\\"'):
+    if escaped and not re.search(r"[\s{}=]", escaped) and not escaped.startswith('\\"'):
         return escaped
     return f'"{escaped}"'
 
 
 class _Parser:
-    def __init__(self, source: TextSource):
+    """Recursive descent over lazily scanned tokens.
+
+    Segments written the way Houdini writes them are taken by one regular
+    expression each (``fast``); anything else goes token by token, which also
+    knows the position of every number for error messages.
+    """
+
+    def __init__(self, source: TextSource, fast: bool):
         self.src = source
-        matches = list(_TOKEN.finditer(source.text))
-        self.tok = [m.group() for m in matches]
-        self.pos = [m.start() for m in matches]
-        self.n = len(self.tok)
-        self.i = 0
-        self.numbers: list[str] = []
-        self.number_pos: list[int] = []  # character position of each number
+        self.text = source.text
+        self.fast = fast
+        self.tok: str | None = None
+        self.tpos = 0
+        self.tend = 0
+        self.tok, self.tpos, self.tend = self._scan(0)
 
-    # -- token helpers ------------------------------------------------------
+    # -- tokens ---------------------------------------------------------------
 
-    def at(self, i: int) -> str | None:
-        return self.tok[i] if i < self.n else None
+    def _scan(self, p: int) -> tuple[str | None, int, int]:
+        blank = _BLANK.match(self.text, p)
+        p = blank.end() if blank else p
+        if p >= len(self.text):
+            return None, p, p
+        m = _TOKEN.match(self.text, p)
+        assert m is not None  # every non-blank character starts a token
+        return m.group(), p, m.end()
 
-    def error(self, i: int, message: str) -> FormatError:
-        if i >= self.n:
-            return self.src.error(len(self.src.text), f"{message}, but the text ends")
-        return self.src.error(self.pos[i], f"{message}, got {self.tok[i]!r}")
+    def advance(self) -> None:
+        self.tok, self.tpos, self.tend = self._scan(self.tend)
 
-    def next(self, what: str) -> str:
-        if self.i >= self.n:
-            raise self.error(self.i, f"expected {what}")
-        token = self.tok[self.i]
-        if token == '"':
-            raise self.src.error(
-                self.pos[self.i], "unterminated quoted string: expected a closing '\"'"
-            )
-        self.i += 1
-        return token
+    def lookahead(self) -> str | None:
+        return self._scan(self.tend)[0]
+
+    def error_here(self, message: str) -> FormatError:
+        if self.tok is None:
+            return self.src.error(len(self.text), f"{message}, but the text ends")
+        return self.src.error(self.tpos, f"{message}, got {self.tok!r}")
+
+    def take(self, what: str) -> tuple[str, int]:
+        tok, pos = self.tok, self.tpos
+        if tok is None:
+            raise self.error_here(f"expected {what}")
+        if tok == '"':
+            raise self.src.error(pos, "unterminated quoted string: expected a closing '\"'")
+        self.advance()
+        return tok, pos
 
     def expect(self, word: str, context: str) -> None:
-        if self.at(self.i) != word:
-            raise self.error(self.i, f"expected {word!r} {context}")
-        self.i += 1
+        if self.tok != word:
+            raise self.error_here(f"expected {word!r} {context}")
+        self.advance()
 
-    def number(self, what: str) -> int:
-        """Record the next token as a number; returns its slot."""
-        i = self.i
-        token = self.next(what)
-        if token in ("{", "}", "=") or self.at(self.i) == "=":
-            raise self.error(i, f"expected {what}")
-        self.numbers.append(token)
-        self.number_pos.append(self.pos[i])
-        return len(self.numbers) - 1
-
-    def add_number(self, text: str, pos: int) -> int:
-        self.numbers.append(text)
-        self.number_pos.append(pos)
-        return len(self.numbers) - 1
+    def number(self, what: str) -> tuple[str, int]:
+        if self.tok in (None, "{", "}", "=") or self.lookahead() == "=":
+            raise self.error_here(f"expected {what}")
+        return self.take(what)
 
     def field_name(self, context: str) -> tuple[str, int]:
-        i = self.i
-        name = self.next(f"a field name or '}}' {context}")
-        if name in ("{", "=") or not _NAME.match(name):
-            raise self.error(i, f"expected a field name or '}}' {context}")
+        if self.tok is None or self.tok in ("{", "=") or not _NAME.match(self.tok):
+            raise self.error_here(f"expected a field name or '}}' {context}")
+        name, pos = self.take("a field name")
         self.expect("=", f"after {name!r}")
-        return name, i
+        return name, pos
 
     def generic_value(self) -> list[str]:
         """Tokens of an unknown field: a balanced {...} block or the tokens up to the next field."""
         out: list[str] = []
-        if self.at(self.i) == "{":
+        if self.tok == "{":
             depth = 0
             while True:
-                token = self.next("a closing '}'")
+                token, _ = self.take("a closing '}'")
                 out.append(token)
                 depth += {"{": 1, "}": -1}.get(token, 0)
                 if depth == 0:
                     return out
-        while self.i < self.n:
-            token = self.tok[self.i]
-            if token in ("}", "{") or token == "segment" or self.at(self.i + 1) == "=":
-                break
-            out.append(self.next("a value"))
+        while self.tok not in (None, "}", "{", "segment") and self.lookahead() != "=":
+            out.append(self.take("a value")[0])
         if not out:
-            raise self.error(self.i, "expected a value")
+            raise self.error_here("expected a value")
         return out
 
     # -- grammar ------------------------------------------------------------
 
     def parse(self) -> list[_RawChannel]:
-        if self.n == 0:
+        if self.tok is None:
             raise self.src.error(0, "empty channel block: expected '{' then 'channel NAME { ... }'")
         channels: list[_RawChannel] = []
-        while self.i < self.n:
+        while self.tok is not None:
             self.expect("{", "opening a channel block")
-            while self.at(self.i) != "}":
-                if self.at(self.i) != "channel":
-                    raise self.error(self.i, "expected 'channel NAME {' or '}'")
+            while self.tok != "}":
+                if self.tok != "channel":
+                    raise self.error_here("expected 'channel NAME {' or '}'")
                 channels.append(self.channel())
-            self.i += 1
+            self.advance()
         return channels
 
     def channel(self) -> _RawChannel:
-        start_tok = self.i
-        self.i += 1
-        name_i = self.i
-        name = self.next("a channel name")
-        if name in ("{", "}", "="):
-            raise self.error(name_i, "expected a channel name")
-        raw = _RawChannel(name=unescape(name), tok=start_tok)
+        pos = self.tpos
+        self.advance()
+        if self.tok in ("{", "}", "="):
+            raise self.error_here("expected a channel name")
+        name, _ = self.take("a channel name")
+        raw = _RawChannel(name=unescape(name), pos=pos)
         self.expect("{", f"after 'channel {name}'")
         while True:
-            token = self.at(self.i)
-            if token == "}":
-                self.i += 1
+            if self.tok == "}":
+                self.advance()
                 return raw
-            if token == "segment":
-                raw.segments.append(self.segment())
+            if self.tok == "segment":
+                raw.segments.extend(self.segments())
                 continue
-            key, key_i = self.field_name(f"in channel {raw.name!r}")
+            key, key_pos = self.field_name(f"in channel {raw.name!r}")
             if key in raw.seen:
-                raise self.error(
-                    key_i, f"duplicate field in channel {raw.name!r}: expected each field once"
+                raise self.src.error(
+                    key_pos,
+                    f"duplicate field in channel {raw.name!r}: expected each field once, got {key!r}",
                 )
             raw.seen.add(key)
             if key == "default":
                 raw.default = self.number("a number after 'default ='")
             elif key == "start":
                 raw.start = self.number("a time in seconds after 'start ='")
-            elif key in ("lefttype", "righttype", "flags", "defaultString", "defaultstring"):
-                raw.word_toks[key] = self.i
-                raw.words[key] = self.next(f"a value after {key!r}")
+            elif key in _CHANNEL_WORDS:
+                if self.tok in ("{", "}"):
+                    raise self.error_here(f"expected a value after {key!r}")
+                raw.words[key] = self.take(f"a value after {key!r}")[0]
             else:
-                raw.extra.append([key, self.generic_value(), key_i])
+                raw.extra.append([key, self.generic_value(), key_pos])
 
-    def segment(self) -> _RawSegment:
-        fast = _FAST_SEGMENT.match(self.src.text, self.pos[self.i])
-        if fast is not None:
-            return self.fast_segment(fast)
-        seg = _RawSegment(tok=self.i)
-        self.i += 1
-        self.expect("{", "after 'segment'")
-        while True:
-            if self.at(self.i) == "}":
-                self.i += 1
-                break
-            key, key_i = self.field_name("in a segment")
-            if key in seg.seen:
-                raise self.error(key_i, "duplicate field in segment: expected each field once")
-            seg.seen.add(key)
-            if key == "length":
-                seg.length = self.number("a length in seconds after 'length ='")
-            elif key in ("value", "slope", "accel"):
-                pair = (
-                    self.number(f"two numbers after '{key} ='"),
-                    self.number(f"two numbers after '{key} ='"),
+    def segments(self) -> list[_RawSegment]:
+        """One segment, or (fast) the whole run of consecutive segments Houdini-style."""
+        out: list[_RawSegment] = []
+        if self.fast:
+            text = self.text
+            pos = self.tpos
+            end = pos
+            while (m := _FAST_SEGMENT.match(text, pos)) is not None:
+                g = m.groups()  # options, length, v0, v1, s0, s1, a0, a1, expr, language
+                out.append(
+                    _RawSegment(
+                        pos=pos,
+                        numbers=g[1:8],
+                        expr=unescape(g[8]),
+                        language=g[9],
+                        options=None if g[0] is None else g[0].split(),
+                        options_pos=m.start(1),
+                    )
                 )
-                setattr(seg, key, pair)
+                end = m.end()
+                blank = _BLANK.match(text, end)
+                pos = blank.end() if blank else end
+            if out:
+                self.tend = end
+                self.advance()
+                return out
+        out.append(self.slow_segment())
+        return out
+
+    def slow_segment(self) -> _RawSegment:
+        pos = self.tpos
+        self.advance()
+        self.expect("{", "after 'segment'")
+        numbers: list[str | None] = [None] * 7
+        positions = [-1] * 7
+        seen: set[str] = set()
+        expr: str | None = None
+        seg = _RawSegment(pos=pos, numbers=(), expr="")
+        while self.tok != "}":
+            key, key_pos = self.field_name("in a segment")
+            if key in seen:
+                raise self.src.error(
+                    key_pos, f"duplicate field in segment: expected each field once, got {key!r}"
+                )
+            seen.add(key)
+            if key == "length":
+                numbers[0], positions[0] = self.number("a length in seconds after 'length ='")
+            elif key in _PAIR_COLUMN:
+                column = _PAIR_COLUMN[key]
+                for k in (column, column + 1):
+                    numbers[k], positions[k] = self.number(f"two numbers after '{key} ='")
             elif key == "expr":
-                expr_i = self.i
-                token = self.next("an expression after 'expr ='")
-                if token in ("{", "}"):
-                    raise self.error(expr_i, "expected an expression after 'expr ='")
-                seg.expr = unescape(token)
+                if self.tok in ("{", "}"):
+                    raise self.error_here("expected an expression after 'expr ='")
+                expr = unescape(self.take("an expression after 'expr ='")[0])
             elif key == "language":
-                seg.language = self.next("a language after 'language ='")
+                seg.language = self.take("a language after 'language ='")[0]
             elif key == "options":
-                seg.options_tok = self.i
+                seg.options_pos = self.tpos
                 self.expect("{", "after 'options ='")
                 words: list[str] = []
-                while self.at(self.i) != "}":
-                    word = self.next("option words and '}'")
-                    if word in ("{", "="):
-                        raise self.error(self.i - 1, "expected option words and '}'")
-                    words.append(word)
-                self.i += 1
+                while self.tok != "}":
+                    if self.tok in ("{", "="):
+                        raise self.error_here("expected option words and '}'")
+                    words.append(self.take("option words and '}'")[0])
+                self.advance()
                 seg.options = words
             else:
-                seg.extra.append([key, self.generic_value(), key_i])
-        if seg.length < 0:
+                seg.extra.append([key, self.generic_value(), key_pos])
+        self.advance()
+        if numbers[0] is None:
+            raise self.src.error(pos, "segment without 'length = L': expected a length in seconds")
+        if expr is None:
             raise self.src.error(
-                self.pos[seg.tok], "segment without 'length = L': expected a length in seconds"
+                pos, "segment without 'expr = ...': expected an expression such as bezier()"
             )
-        if seg.expr is None:
-            raise self.src.error(
-                self.pos[seg.tok],
-                "segment without 'expr = ...': expected an expression such as bezier()",
-            )
+        seg.numbers = tuple(numbers)
+        seg.number_pos = tuple(positions)
+        seg.expr = expr
         return seg
-
-    def fast_segment(self, m: re.Match[str]) -> _RawSegment:
-        """A segment in Houdini's own field order, matched by one regular expression."""
-        seg = _RawSegment(tok=self.i)
-        if m.group("options") is not None:
-            seg.options = m.group("options").split()
-            seg.options_tok = self.i + 1
-        seg.length = self.add_number(m.group("length"), m.start("length"))
-        for attr, a, b in (("value", "v0", "v1"), ("slope", "s0", "s1"), ("accel", "a0", "a1")):
-            if m.group(a) is not None:
-                pair = (
-                    self.add_number(m.group(a), m.start(a)),
-                    self.add_number(m.group(b), m.start(b)),
-                )
-                setattr(seg, attr, pair)
-        seg.expr = unescape(m.group("expr"))
-        seg.language = m.group("language")
-        self.i = bisect.bisect_left(self.pos, m.end())
-        return seg
-
-    # -- numbers ------------------------------------------------------------
-
-    def convert_numbers(self) -> FloatArray:
-        """All numeric tokens in one conversion; the first bad one is reported with its line."""
-        if not self.numbers:
-            return np.zeros(0)
-        if _NUMBER_LINES.fullmatch("\n".join(self.numbers)) is None:
-            for slot, token in enumerate(self.numbers):
-                if not _NUMBER_RE.fullmatch(token):
-                    what = (
-                        "a finite number"
-                        if token.lower().lstrip("+-") in ("nan", "inf", "infinity")
-                        else "a number"
-                    )
-                    raise self.src.error(self.number_pos[slot], f"expected {what}, got {token!r}")
-        return np.array(self.numbers, dtype=np.float64)
-
-    def slot_error(self, slot: int, message: str) -> FormatError:
-        return self.src.error(self.number_pos[slot], f"{message}, got {self.numbers[slot]!r}")
 
 
 # ---------------------------------------------------------------------------
 # reading
 
 
-def _pairs(
-    segments: Sequence[_RawSegment], attr: str, numbers: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    slots = np.array([getattr(s, attr) or (-1, -1) for s in segments], dtype=np.int64).reshape(
-        -1, 2
+class _Numbers:
+    """The segments' numbers of one block, converted at once: a (segments, 7) array, NaN where absent."""
+
+    def __init__(self, source: TextSource, segments: Sequence[_RawSegment]):
+        self.src = source
+        self.segments = segments
+        flat = list(chain.from_iterable(s.numbers for s in segments))
+        cells = np.array(flat, dtype=object).reshape(len(segments), len(_ROW))
+        present = cells != None  # noqa: E711 - element-wise on an object array
+        texts = cells[present].tolist()
+        rows = np.full(cells.shape, np.nan)
+        if texts:
+            # numpy converts in bulk; what it accepts beyond plain decimals (nan, inf,
+            # 1_000) is caught by the finite check and the underscore test.
+            try:
+                converted = np.array(texts, dtype=np.float64)
+            except ValueError:
+                converted = None
+            if converted is None or "_" in "".join(texts):
+                rows_i, cols_i = np.nonzero(present)
+                for r, c, text in zip(rows_i.tolist(), cols_i.tolist(), texts, strict=True):
+                    if not _NUMBER_RE.fullmatch(text):
+                        raise self.error(r, c, f"expected {_what_number(text)} for {_ROW[c]}")
+            assert converted is not None
+            rows[present] = converted
+            bad = np.argwhere(present & ~np.isfinite(rows))
+            if bad.size:
+                raise self.error(
+                    int(bad[0, 0]),
+                    int(bad[0, 1]),
+                    f"expected a finite number for {_ROW[int(bad[0, 1])]}",
+                )
+        self.rows = rows
+
+    def error(self, segment: int, column: int, message: str) -> FormatError:
+        """A located error at one number, or :class:`_RelocateError` when its position was not kept."""
+        seg = self.segments[segment]
+        if seg.number_pos is None:
+            raise _RelocateError
+        return self.src.error(seg.number_pos[column], f"{message}, got {seg.numbers[column]!r}")
+
+
+def _what_number(text: str) -> str:
+    return (
+        "a finite number" if text.lower().lstrip("+-") in ("nan", "inf", "infinity") else "a number"
     )
-    values = np.where(slots >= 0, numbers[np.maximum(slots, 0)] if numbers.size else 0.0, np.nan)
-    return values[:, 0], values[:, 1]
+
+
+def _scalar(source: TextSource, item: tuple[str, int] | None, default: float) -> float:
+    if item is None:
+        return default
+    text, pos = item
+    if not _NUMBER_RE.fullmatch(text):
+        raise source.error(pos, f"expected {_what_number(text)}, got {text!r}")
+    return float(text)
 
 
 def frames_from_seconds(seconds: FloatArray, fps: float) -> FloatArray:
@@ -542,24 +583,33 @@ def parse_chn_text(
     """
     fps = check_fps(fps)
     source = TextSource(path, text, record, data_offset)
-    parser = _Parser(source)
-    raw_channels = parser.parse()
-    numbers = parser.convert_numbers()
-    bad = np.flatnonzero(~np.isfinite(numbers))
-    if bad.size:
-        raise parser.slot_error(int(bad[0]), "expected a finite number")
+    try:
+        return _parse(source, node, fps, fast=True)
+    except _RelocateError:
+        # A fault inside a segment taken by the fast path: read token by token to say where.
+        return _parse(source, node, fps, fast=False)
+
+
+def _parse(
+    source: TextSource, node: str, fps: float, fast: bool
+) -> tuple[list[HoudiniChannel], list[str]]:
+    raw_channels = _Parser(source, fast).parse()
+    all_segments = [seg for raw in raw_channels for seg in raw.segments]
+    numbers = _Numbers(source, all_segments)
     channels: list[HoudiniChannel] = []
     warnings: list[str] = []
     names: set[str] = set()
+    first = 0
     for raw in raw_channels:
         full = f"{node}/{raw.name}" if node else raw.name
         if full in names:
             raise source.error(
-                parser.pos[raw.tok],
-                f"channel {raw.name!r} appears twice: expected each channel once",
+                raw.pos, f"channel {raw.name!r} appears twice: expected each channel once"
             )
         names.add(full)
-        channels.append(_build_channel(raw, full, node, fps, numbers, parser, warnings))
+        n = len(raw.segments)
+        channels.append(_build_channel(raw, full, node, fps, numbers, first, warnings))
+        first += n
     return channels, warnings
 
 
@@ -568,41 +618,46 @@ def _build_channel(
     full: str,
     node: str,
     fps: float,
-    numbers: FloatArray,
-    parser: _Parser,
+    numbers: _Numbers,
+    first: int,
     warnings: list[str],
 ) -> HoudiniChannel:
-    source = parser.src
-    where = source.where(parser.pos[raw.tok])
+    source = numbers.src
+    where = source.where(raw.pos)
     segs = raw.segments
     n = len(segs)
-    lengths = numbers[np.array([s.length for s in segs], dtype=np.int64)] if n else np.zeros(0)
-    for i, seg in enumerate(segs):
-        if lengths[i] < 0.0:
-            raise parser.slot_error(seg.length, "expected a length >= 0 seconds")
-        if lengths[i] == 0.0 and i < n - 1:
-            raise parser.slot_error(
-                seg.length,
-                f"segment {i} of channel {raw.name!r} has length 0 but is not the last: expected a length > 0",
+    rows = numbers.rows[first : first + n]
+    lengths = rows[:, 0]
+    v0, v1, s0, s1 = (np.nan_to_num(rows[:, c], nan=0.0) for c in (1, 2, 3, 4))
+    a0, a1 = rows[:, 5], rows[:, 6]
+    if np.any(lengths < 0.0):
+        raise numbers.error(
+            first + int(np.flatnonzero(lengths < 0.0)[0]), 0, "expected a length >= 0 seconds"
+        )
+    if n > 1 and np.any(lengths[:-1] == 0.0):
+        i = int(np.flatnonzero(lengths[:-1] == 0.0)[0])
+        raise numbers.error(
+            first + i,
+            0,
+            f"segment {i} of channel {raw.name!r} has length 0 but is not the last: expected a length > 0",
+        )
+    for column in (5, 6):
+        negative = np.flatnonzero(rows[:, column] < 0.0)
+        if negative.size:
+            raise numbers.error(
+                first + int(negative[0]), column, "expected an accel >= 0 (a handle length)"
             )
-    v0, v1 = _pairs(segs, "value", numbers)
-    s0, s1 = _pairs(segs, "slope", numbers)
-    a0, a1 = _pairs(segs, "accel", numbers)
-    v0, v1, s0, s1 = (np.nan_to_num(x, nan=0.0) for x in (v0, v1, s0, s1))
-    for pair in (s.accel for s in segs):
-        if pair is not None:
-            for slot in pair:
-                if numbers[slot] < 0.0:
-                    raise parser.slot_error(slot, "expected an accel >= 0 (a handle length)")
-    start = float(numbers[raw.start]) if raw.start >= 0 else 0.0
+    start = _scalar(source, raw.start, 0.0)
+    default = _scalar(source, raw.default, 0.0)
     seconds = np.cumsum(np.concatenate([[start], lengths]))
-    open_end = n > 0 and lengths[-1] > 0.0
-    key_seconds = seconds if open_end else seconds[:n]
-    frames = frames_from_seconds(key_seconds, fps)
-    if np.any(np.diff(frames) <= 0.0):
-        i = int(np.flatnonzero(np.diff(frames) <= 0.0)[0])
-        raise parser.slot_error(
-            segs[i].length, "segment too short: the keys it joins fall on the same frame"
+    open_end = n > 0 and bool(lengths[-1] > 0.0)
+    frames = frames_from_seconds(seconds if open_end else seconds[:n], fps)
+    collapsed = np.flatnonzero(np.diff(frames) <= 0.0)
+    if collapsed.size:
+        raise numbers.error(
+            first + int(collapsed[0]),
+            0,
+            "segment too short: the keys it joins fall on the same frame",
         )
 
     keys: list[HoudiniKey] = []
@@ -619,22 +674,17 @@ def _build_channel(
             unknown = [w for w in seg.options if w not in KNOWN_OPTIONS]
             if unknown:
                 warnings.append(
-                    f"channel {full!r} ({source.where(parser.pos[seg.options_tok])}): unknown segment "
-                    f"options {unknown}, kept"
+                    f"channel {full!r} ({source.where(seg.options_pos)}): unknown segment options {unknown}, kept"
                 )
         if seg.language is not None:
             metadata["language"] = seg.language
         if seg.extra:
             metadata["chn_extra"] = [[k, v] for k, v, _ in seg.extra]
-            for k, _, tok in seg.extra:
+            for k, _, pos in seg.extra:
                 warnings.append(
-                    f"channel {full!r} ({source.where(parser.pos[tok])}): unknown segment field {k!r}, kept"
+                    f"channel {full!r} ({source.where(pos)}): unknown segment field {k!r}, kept"
                 )
-        if (
-            seg.accel is None
-            and function_name(seg.expr or "") == "bezier"
-            and (i < n - 1 or open_end)
-        ):
+        if a0l[i] is None and (i < n - 1 or open_end) and function_name(seg.expr) == "bezier":
             bezier_without_accel += 1
         keys.append(
             HoudiniKey(
@@ -644,37 +694,35 @@ def _build_channel(
                 out_slope=s0l[i],
                 in_accel=a1l[prev] if prev is not None else None,
                 out_accel=a0l[i],
-                function=seg.expr or "",
+                function=seg.expr,
                 in_value=None if entering == v0l[i] else entering,
                 metadata=metadata,
             )
         )
     if open_end:
-        last = segs[-1]
         keys.append(
             HoudiniKey(
-                frame=float(frames[n]),
-                value=float(v1[-1]),
-                in_slope=float(s1[-1]),
-                out_slope=float(s1[-1]),
-                in_accel=None if np.isnan(a1[-1]) else float(a1[-1]),
+                frame=fl[n],
+                value=v1l[-1],
+                in_slope=s1l[-1],
+                out_slope=s1l[-1],
+                in_accel=a1l[-1],
                 out_accel=None,
-                function=last.expr or "",
+                function=segs[-1].expr,
             )
         )
         warnings.append(
-            f"channel {full!r} ({where}): the last segment has length {lengths[-1]!r} s instead of 0; "
+            f"channel {full!r} ({where}): the last segment has length {float(lengths[-1])!r} s instead of 0; "
             "read as ending in a key at its end"
         )
 
     channel_md: dict[str, Any] = {"node": node, "chn_name": raw.name}
-    for word_name, word in raw.words.items():
-        channel_md[word_name] = word
+    channel_md.update(raw.words)
     if raw.extra:
         channel_md["chn_extra"] = [[k, v] for k, v, _ in raw.extra]
-        for k, _, tok in raw.extra:
+        for k, _, pos in raw.extra:
             warnings.append(
-                f"channel {full!r} ({source.where(parser.pos[tok])}): unknown channel field {k!r}, kept"
+                f"channel {full!r} ({source.where(pos)}): unknown channel field {k!r}, kept"
             )
     if open_end:
         channel_md["chn_open_end"] = True
@@ -693,11 +741,11 @@ def _build_channel(
             before=before,
             after=after,
             name=full,
-            default=float(numbers[raw.default]) if raw.default >= 0 else 0.0,
+            default=default,
             metadata=channel_md,
         )
     except ValueError as error:  # pragma: no cover - every value is checked above
-        raise source.error(parser.pos[raw.tok], f"channel {raw.name!r}: {error}") from error
+        raise source.error(raw.pos, f"channel {raw.name!r}: {error}") from error
     warnings.extend(expression_warnings(channel, where))
     if bezier_without_accel:
         warnings.append(

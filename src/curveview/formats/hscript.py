@@ -89,6 +89,8 @@ _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _NUMBER_RE = re.compile(_NUMBER)
 _NUMBER_LINES = re.compile(rf"(?:{_NUMBER}\n)*{_NUMBER}")
 _FPS_HINT = re.compile(r"^#\s*curveview\s+fps\s+(\S+)\s*$", re.MULTILINE)
+_SIMPLE_LINE = re.compile(r"[ \t]*(?:(?:'[^'\n]*'|[^\s'\"\\;#]+)(?:[ \t]+|$))*")
+_SIMPLE_WORD = re.compile(r"'([^']*)'|([^\s']+)")
 _SAFE_WORD = re.compile(r"^[\w./:@+-]+$")
 
 
@@ -98,7 +100,6 @@ class Command:
 
     words: list[str]
     line: int
-    raw: list[str]
 
 
 def _unquote(word: str) -> str:
@@ -123,7 +124,8 @@ def split_commands(text: str, path: str | Path) -> list[Command]:
 
     Commands end at a newline or ``;`` outside quotes; ``\\`` + newline
     continues a line; a word starting with ``#`` starts a comment; single
-    quotes keep everything, double quotes allow ``\\"`` escapes.
+    quotes keep everything, double quotes allow ``\\"`` escapes.  Quoted
+    strings end on their line.
 
     Raises
     ------
@@ -131,11 +133,38 @@ def split_commands(text: str, path: str | Path) -> list[Command]:
         For an unterminated quote, naming its line.
     """
     commands: list[Command] = []
+    lines = text.split("\n")
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        number = i + 1
+        i += 1
+        if line.endswith("\\"):
+            parts = [line]
+            while parts[-1].endswith("\\") and i < len(lines):
+                parts.append(lines[i])
+                i += 1
+            commands.extend(_scan_commands("\n".join(parts), path, number))
+        elif _SIMPLE_LINE.fullmatch(line):
+            # Plain words and whole single-quoted words: the common opscript line.
+            if "'" in line:
+                words = [q or b for q, b in _SIMPLE_WORD.findall(line)]
+            else:
+                words = line.split()
+            if words:
+                commands.append(Command(words, number))
+        else:
+            commands.extend(_scan_commands(line, path, number))
+    return commands
+
+
+def _scan_commands(text: str, path: str | Path, first_line: int) -> list[Command]:
+    """The general scanner, for lines with double quotes, ``;``, comments or continuations."""
+    commands: list[Command] = []
     words: list[str] = []
-    raw: list[str] = []
     pos = 0
-    line = 1
-    start_line = 1
+    line = first_line
+    start_line = first_line
     n = len(text)
     while pos < n:
         m = _BLANKS.match(text, pos)
@@ -147,8 +176,8 @@ def split_commands(text: str, path: str | Path) -> list[Command]:
         ch = text[pos]
         if ch in "\n;":
             if words:
-                commands.append(Command(words, start_line, raw))
-                words, raw = [], []
+                commands.append(Command(words, start_line))
+                words = []
             if ch == "\n":
                 line += 1
             pos += 1
@@ -165,13 +194,10 @@ def split_commands(text: str, path: str | Path) -> list[Command]:
             )
         if not words:
             start_line = line
-        token = m.group()
-        raw.append(token)
-        words.append(_unquote(token))
-        line += token.count("\n")
+        words.append(_unquote(m.group()))
         pos = m.end()
     if words:
-        commands.append(Command(words, start_line, raw))
+        commands.append(Command(words, start_line))
     return commands
 
 
