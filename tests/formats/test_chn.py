@@ -509,3 +509,59 @@ def test_fuzzed_text_only_format_errors(tmp_path: Path, junk: str) -> None:
         chn.read(path)
     except cv.FormatError as error:
         assert error.line is not None
+
+
+def test_unknown_content_kept_and_written_back(tmp_path: Path) -> None:
+    """Unknown fields, options, languages and extrapolations are kept, reported, and written back;
+    a channel whose last segment is not zero-length ends in a key at its end."""
+    text = (
+        "{\n"
+        "    channel tx {\n"
+        "      lefttype = weird\n"
+        "      righttype = cycle\n"
+        "      flags = 4\n"
+        "      bar = { x y }\n"
+        "      segment { options = { untie is zap } length = 0.5 value = 1 2 expr = hou.frame() "
+        "language = python foo = 1 2 }\n"
+        "      segment { length = 0.25 value = 2 3 slope = 0 4 accel = 0.1 0.2 expr = bezier() }\n"
+        "    }\n"
+        "  }\n"
+    )
+    path = tmp_path / "odd.chn"
+    path.write_text(text)
+    doc = chn.read(path, fps=24)
+    tx = doc.curve("odd/tx")
+    assert list(tx.frames) == [1.0, 13.0, 19.0]
+    assert (tx.before, tx.after) == ("hold", "cycle")
+    assert tx.keys[-1].value == 3.0 and tx.keys[-1].in_slope == 4.0 and tx.keys[-1].in_accel == 0.2
+    assert tx.keys[0].metadata == {
+        "chn_options": ["untie", "is", "zap"],
+        "language": "python",
+        "chn_extra": [["foo", ["1", "2"]]],
+    }
+    warned = "\n".join(doc.warnings)
+    for words in ("'weird'", "'zap'", "'foo'", "'bar'", "instead of 0", "hou.frame()"):
+        assert words in warned, words
+    out = tmp_path / "again.chn"
+    chn.write(doc, out)
+    written = out.read_text()
+    for words in ("lefttype = weird", "flags = 4", "bar = { x y }", "language = python", "foo = 1 2"):
+        assert words in written, words
+    assert written.count("segment") == 2  # still no closing zero-length segment
+    again = chn.read(out, fps=24)
+    assert_same_keys(tx, again.curve("again/tx"))
+    assert [k.metadata for k in again.curves[0].keys] == [k.metadata for k in tx.keys]
+    assert again.curves[0].metadata["lefttype"] == "weird"
+
+
+def test_bezier_without_accel_warns(tmp_path: Path) -> None:
+    path = tmp_path / "noaccel.chn"
+    path.write_text(
+        "{ channel ty { segment { length = 1 value = 0 1 expr = bezier() }"
+        " segment { length = 0 value = 1 0 expr = bezier() } } }"
+    )
+    doc = chn.read(path, fps=24)
+    ty = doc.curves[0]
+    assert ty.keys[0].out_accel is None and ty.keys[1].in_accel is None
+    assert ty.evaluate([13.0])[0] == pytest.approx(0.5, abs=1e-12)  # default accels: Hermite, symmetric
+    assert any("store no accel" in w for w in doc.warnings)
