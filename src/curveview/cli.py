@@ -27,6 +27,7 @@ import dataclasses
 import fnmatch
 import json
 import math
+import multiprocessing
 import os
 import sys
 import time
@@ -862,7 +863,11 @@ def _results_in_order(
         for path in paths:
             yield work(path)
         return
-    with ProcessPoolExecutor(max_workers=min(jobs, len(paths))) as pool:
+    # forkserver: workers start from a clean process, not a fork of one that may
+    # hold threads (a Qt application, a test runner); spawn where it is missing.
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    with ProcessPoolExecutor(max_workers=min(jobs, len(paths)), mp_context=context) as pool:
         futures: list[Future[dict[str, Any]]] = [pool.submit(work, path) for path in paths]
         for future in futures:
             yield future.result()
