@@ -545,7 +545,13 @@ def test_unknown_content_kept_and_written_back(tmp_path: Path) -> None:
     out = tmp_path / "again.chn"
     chn.write(doc, out)
     written = out.read_text()
-    for words in ("lefttype = weird", "flags = 4", "bar = { x y }", "language = python", "foo = 1 2"):
+    for words in (
+        "lefttype = weird",
+        "flags = 4",
+        "bar = { x y }",
+        "language = python",
+        "foo = 1 2",
+    ):
         assert words in written, words
     assert written.count("segment") == 2  # still no closing zero-length segment
     again = chn.read(out, fps=24)
@@ -563,5 +569,6 @@ def test_bezier_without_accel_warns(tmp_path: Path) -> None:
     doc = chn.read(path, fps=24)
     ty = doc.curves[0]
     assert ty.keys[0].out_accel is None and ty.keys[1].in_accel is None
-    assert ty.evaluate([13.0])[0] == pytest.approx(0.5, abs=1e-12)  # default accels: Hermite, symmetric
+    # Default accels give the Hermite cubic, symmetric about the middle.
+    assert ty.evaluate([13.0])[0] == pytest.approx(0.5, abs=1e-12)
     assert any("store no accel" in w for w in doc.warnings)

@@ -332,3 +332,21 @@ def test_fuzzed_archives_only_format_errors(tmp_path: Path, cut: int, junk: byte
         hip.read(path)
     except cv.FormatError as error:
         assert error.offset is not None
+
+
+def test_bad_names_and_padding(tmp_path: Path) -> None:
+    """A zero c_namesize, a name without its NUL; NUL padding after the trailer is fine."""
+    archive = bytearray(cpio([(".start", b"fps 25\n")]))
+    zero = bytearray(archive)
+    zero[59:65] = b"000000"
+    error = _bad(tmp_path, bytes(zero))
+    assert error.offset == 59 and "c_namesize" in error.message
+    no_nul = bytearray(archive)
+    no_nul[76 + 6] = ord("x")  # the NUL ending ".start"
+    error = _bad(tmp_path, bytes(no_nul))
+    assert error.offset == 76 and "NUL" in error.message
+    path = tmp_path / "padded.hip"
+    path.write_bytes(bytes(archive) + b"\x00" * 400)
+    doc = hip.read(path)
+    assert doc.fps == 25.0 and doc.curves == []
+    assert any("no animated channels" in w for w in doc.warnings)

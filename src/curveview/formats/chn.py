@@ -969,6 +969,7 @@ __all__ = [
     "DEFAULT_FPS",
     "KNOWN_OPTIONS",
     "TextSource",
+    "as_houdini_channels",
     "expression_warnings",
     "extrapolation_mode",
     "format_channel",

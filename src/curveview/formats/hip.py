@@ -171,7 +171,7 @@ def iter_records(data: bytes | memoryview, path: str | Path) -> list[Record]:
             raise FormatError(
                 path,
                 "cpio c_namesize is 0: expected the name's length including its NUL",
-                offset=offset + 60,
+                offset=offset + 59,
             )
         if name_offset + namesize > total:
             raise FormatError(
@@ -298,6 +298,8 @@ def read(path: Path) -> Document:
         )
         curves.extend(channels)
         warnings.extend(more)
+    if not curves:
+        warnings.append(f"{path.name}: no *.chn records; the scene has no animated channels")
     return Document(curves=list(curves), fps=fps, source=path, format="hip", warnings=warnings)
 
 
