@@ -227,7 +227,7 @@ class _Reader:
         self.channels: dict[str, _ChannelDraft] = {}
         self.warnings: list[str] = []
         self.cwd = ""
-        self.fps_source = ""
+        self.pending: list[tuple[_ChannelDraft, int, dict[str, Any]]] = []
 
     def error(self, line: int, message: str) -> FormatError:
         return FormatError(self.path, message, line=line)
@@ -346,9 +346,7 @@ class _Reader:
 
     def run(self) -> Document:
         commands = split_commands(self.text, self.path)
-        self.pending: list[tuple[_ChannelDraft, int, dict[str, Any]]] = []
         fps_events: list[tuple[int, int]] = []  # (index into pending at that point, number slot)
-        skipped: dict[str, int] = {}
         for cmd in commands:
             name = cmd.words[0]
             if name == "chkey":
@@ -365,8 +363,7 @@ class _Reader:
                 self.warnings.append(
                     f"line {cmd.line}: {name} changes channels and is not applied by curveview"
                 )
-            else:
-                skipped[name] = skipped.get(name, 0) + 1
+            # Any other command (opadd, opparm, oplocate, ...) does not touch keys.
         numbers = self.convert()
         bad = np.flatnonzero(~np.isfinite(numbers))
         if bad.size:
