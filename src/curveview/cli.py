@@ -867,6 +867,8 @@ def _results_in_order(
     # hold threads (a Qt application, a test runner); spawn where it is missing.
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    if context.get_start_method() == "forkserver":
+        context.set_forkserver_preload(["curveview.cli"])  # import once, fork the workers from it
     with ProcessPoolExecutor(max_workers=min(jobs, len(paths)), mp_context=context) as pool:
         futures: list[Future[dict[str, Any]]] = [pool.submit(work, path) for path in paths]
         for future in futures:
