@@ -260,7 +260,9 @@ def _build_widget(document: Document, curve: Curve, width: int, height: int) -> 
     )
     if maya_handles is not None:
         _draw_handles(pg, maya_plot, *maya_handles, MAYA_COLOUR)
-    _draw_keys(pg, maya_plot, maya.frames, maya.values, MAYA_COLOUR)
+    # Smaller key dots when keys crowd (less than ~10 px apart).
+    key_size = 8.0 if plot_width_px * median_span / (x1 - x0) >= 10.0 else 5.0
+    _draw_keys(pg, maya_plot, maya.frames, maya.values, MAYA_COLOUR, key_size)
 
     houdini_plot.plot(
         seconds,
@@ -278,7 +280,7 @@ def _build_widget(document: Document, curve: Curve, width: int, height: int) -> 
     )
     if houdini_handles is not None:
         _draw_handles(pg, houdini_plot, *houdini_handles, HOUDINI_COLOUR)
-    _draw_keys(pg, houdini_plot, channel.seconds, channel.values, HOUDINI_COLOUR)
+    _draw_keys(pg, houdini_plot, channel.seconds, channel.values, HOUDINI_COLOUR, key_size)
     untied = np.array(
         [k.in_value is not None and k.in_value != k.value for k in channel.keys], dtype=bool
     )
@@ -443,24 +445,47 @@ def _header_html(
 
 
 def _reasons_html(report: Report, max_lines: int) -> str:
+    """The non-exact segments and their reasons: one line each, or one line per reason code when many."""
     off = [s for s in report.segments if not s.exact]
     if not off:
         return f"<span style='color:{DIM_TEXT_COLOUR}'>Every segment converts exactly (no non-exact case of SEMANTICS §2).</span>"
+    mark = f"<span style='color:{SHADE_COLOUR_HEX}'>■</span>"
     lines = []
-    for s in off[:max_lines]:
-        where = _segment_tag(s)
-        reasons = "; ".join(
-            f"<b>{html.escape(r.code)}</b>: {html.escape(r.message)}"
-            for r in s.reasons
-            if not r.exact
+    if len(off) <= max_lines:
+        for s in off:
+            reasons = "; ".join(
+                f"<b>{html.escape(r.code)}</b>: {html.escape(r.message)}"
+                for r in s.reasons
+                if not r.exact
+            )
+            lines.append(
+                f"{mark} {_segment_tag(s)} (frames {s.start_frame:g}–{s.end_frame:g}),"
+                f" max <span style='color:{DIFFERENCE_COLOUR}'>{_fmt(s.max_abs_error)}</span> at {s.at_frame:g}"
+                f" — {reasons}"
+            )
+        return "<br>".join(lines)
+    # Many: group by reason code, with the worst segment of each and its message.
+    groups: dict[str, list[Any]] = {}
+    for s in off:
+        for r in s.reasons:
+            if not r.exact:
+                groups.setdefault(r.code, []).append((s, r))
+    for code, members in list(groups.items())[:max_lines]:
+        worst, reason = max(
+            members, key=lambda m: m[0].max_abs_error if math.isfinite(m[0].max_abs_error) else -1.0
+        )
+        tags = ", ".join(_segment_tag(m[0]) for m in members[:6]) + (
+            " …" if len(members) > 6 else ""
         )
         lines.append(
-            f"<span style='color:{SHADE_COLOUR_HEX}'>■</span> {where} (frames {s.start_frame:g}–{s.end_frame:g}),"
-            f" max <span style='color:{DIFFERENCE_COLOUR}'>{_fmt(s.max_abs_error)}</span> at {s.at_frame:g} — {reasons}"
+            f"{mark} <b>{html.escape(code)}</b> on {len(members)} segment{'s' if len(members) != 1 else ''}"
+            f" ({tags}); worst {_segment_tag(worst)}, max"
+            f" <span style='color:{DIFFERENCE_COLOUR}'>{_fmt(worst.max_abs_error)}</span> at {worst.at_frame:g}"
+            f" — {html.escape(reason.message)}"
         )
-    if len(off) > max_lines:
+    if len(groups) > max_lines:
         lines.append(
-            f"<span style='color:{DIM_TEXT_COLOUR}'>… and {len(off) - max_lines} more: curveview report FILE</span>"
+            f"<span style='color:{DIM_TEXT_COLOUR}'>… and {len(groups) - max_lines} more reasons: curveview report FILE</span>"
         )
     return "<br>".join(lines)
 
@@ -581,10 +606,15 @@ def _shade(
             plot.addItem(item)
 
 
-def _draw_keys(pg: Any, plot: Any, x: Any, y: Any, colour: str) -> None:
+def _draw_keys(pg: Any, plot: Any, x: Any, y: Any, colour: str, size: float = 8.0) -> None:
     plot.addItem(
         pg.ScatterPlotItem(
-            x, y, size=8, symbol="o", pen=pg.mkPen("#ffffff", width=1.2), brush=pg.mkBrush(colour)
+            x,
+            y,
+            size=size,
+            symbol="o",
+            pen=pg.mkPen("#ffffff", width=1.2),
+            brush=pg.mkBrush(colour),
         )
     )
 
