@@ -279,7 +279,7 @@ def parse_keys(src: Source, start: int, end: int) -> KeyBlock:
             what = ("tanLocked", "weightLocked", "breakdown")[i]
             raise src.error(
                 offsets[int(bad[0])],
-                f"key {int(bad[0])}: {what} must be 0 or 1, found {flag[bad[0]]!r}",
+                f"key {int(bad[0])}: {what} must be 0 or 1, found {float(flag[bad[0]])!r}",
             )
     return KeyBlock(
         frames=frames,
@@ -498,13 +498,14 @@ def _check_keys(src: Source, keys: KeyBlock, name: str) -> None:
             k = int(bad_angle[0])
             raise src.error(
                 keys.lines[k],
-                f"curve {name!r}: key {k}: {side} angle {angles[k]!r} is outside [-90, 90]",
+                f"curve {name!r}: key {k}: {side} angle {float(angles[k])!r} is outside [-90, 90]",
             )
         bad_weight = np.flatnonzero(np.nan_to_num(weights) < 0.0)
         if len(bad_weight):
             k = int(bad_weight[0])
             raise src.error(
-                keys.lines[k], f"curve {name!r}: key {k}: {side} weight {weights[k]!r} is negative"
+                keys.lines[k],
+                f"curve {name!r}: key {k}: {side} weight {float(weights[k])!r} is negative",
             )
 
 

@@ -233,7 +233,7 @@ class Source:
         return FormatError(self.path, message, line=self.line(pos))
 
 
-def read_source(path: Path, what: str) -> bytes:
+def read_source(path: Path, what: str, magic: dict[bytes, str] | None = None) -> bytes:
     """The bytes of a text file; FormatError for a missing, empty or binary one.
 
     Parameters
@@ -242,6 +242,8 @@ def read_source(path: Path, what: str) -> bytes:
         The file.
     what
         What it should hold, for messages (``"a Maya ASCII scene"``).
+    magic
+        File starts that mean another format, and what to say about them.
 
     Raises
     ------
@@ -254,6 +256,9 @@ def read_source(path: Path, what: str) -> bytes:
         raise FormatError(path, f"cannot read: {error.strerror or error}") from error
     if not data.strip():
         raise FormatError(path, f"empty file, expected {what}", line=1)
+    for start, message in (magic or {}).items():
+        if data.startswith(start):
+            raise FormatError(path, message, offset=0)
     nul = data.find(b"\x00")
     if nul >= 0:
         line = data.count(b"\n", 0, nul) + 1
@@ -619,11 +624,8 @@ def read_arrays(path: Path) -> tuple[KeyArrays, Document]:
         As :func:`read`.
     """
     path = Path(path)
-    data = read_source(path, "a Maya ASCII scene")
-    if data[:4] in (b"FOR4", b"FOR8"):
-        raise FormatError(
-            path, "this is a Maya binary scene (IFF 'FOR4'/'FOR8'), expected Maya ASCII", offset=0
-        )
+    binary = "this is a Maya binary scene (IFF 'FOR4'/'FOR8'), expected Maya ASCII"
+    data = read_source(path, "a Maya ASCII scene", {b"FOR4": binary, b"FOR8": binary})
     with paused_gc():
         return _Reader(Source(path, data)).run()
 
