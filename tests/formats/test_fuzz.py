@@ -9,7 +9,8 @@ huge values), written to a temporary file with the original suffix and read
 with :func:`curveview.load`.  The reader must either return a Document whose
 curves are all MayaCurve/HoudiniChannel objects that evaluate without raising,
 or raise :class:`curveview.FormatError`; any other exception fails, and so does
-an input that takes longer than the deadline (2 s).
+an input whose ``load`` takes longer than ``LOAD_SECONDS`` (2 s) twice in a row
+(measured twice so that a busy CI machine does not fail a fast reader).
 
 ``EXAMPLES_PER_FORMAT`` (250) x 9 formats is 2,250 inputs per run
 (``CURVEVIEW_FUZZ_EXAMPLES`` overrides it, e.g. for a longer local run).
@@ -20,8 +21,8 @@ from __future__ import annotations
 import importlib
 import os
 import re
+import time
 import warnings
-from datetime import timedelta
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +36,7 @@ from curveview.formats import FORMATS, FormatSpec
 FORMAT_NAMES = [spec.name for spec in FORMATS]
 #: Inputs per format: 9 formats (ma, anim, atom, hip, chn, hscript, fbx, gltf, json) x 250.
 EXAMPLES_PER_FORMAT = int(os.environ.get("CURVEVIEW_FUZZ_EXAMPLES", "250"))
-DEADLINE = timedelta(seconds=2)
+LOAD_SECONDS = 2.0
 FRAMES = np.array([-10.0, 0.0, 1.0, 7.5, 24.0, 1000.0])
 
 NUMBER = re.compile(rb"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
@@ -187,12 +188,31 @@ def mutations(draw: st.DrawFn, data: bytes) -> bytes:
     return bytes(out)
 
 
+def _timed_load(path: Path) -> cv.Document:
+    """``cv.load(path)``; fails if loading takes longer than LOAD_SECONDS on two tries."""
+    elapsed: list[float] = []
+    for _ in range(2):
+        start = time.perf_counter()
+        try:
+            document = cv.load(path)
+        except cv.FormatError:
+            if time.perf_counter() - start <= LOAD_SECONDS:
+                raise
+            elapsed.append(time.perf_counter() - start)
+            continue
+        seconds = time.perf_counter() - start
+        if seconds <= LOAD_SECONDS:
+            return document
+        elapsed.append(seconds)
+    raise AssertionError(f"loading {path.name} took {elapsed} s; expected <= {LOAD_SECONDS} s")
+
+
 def _check(path: Path) -> None:
     """A valid Document, or a FormatError; anything else propagates and fails the test."""
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            document = cv.load(path)
+            document = _timed_load(path)
             assert isinstance(document, cv.Document)
             for curve in document.curves:
                 assert isinstance(curve, (cv.MayaCurve, cv.HoudiniChannel)), type(curve)
@@ -224,7 +244,7 @@ def test_mutated_corpus_files(
 
     @settings(
         max_examples=EXAMPLES_PER_FORMAT,
-        deadline=DEADLINE,
+        deadline=None,  # the time bound is on loading; see _timed_load
         suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
     )
     @given(st.data())

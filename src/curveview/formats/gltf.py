@@ -254,6 +254,12 @@ class _Reader:
         raw_json = self._container()
         self.json = self._parse_json(raw_json)
         self.gltf = self._pygltflib(raw_json)
+        required = self.json.get("extensionsRequired") or []
+        if isinstance(required, list) and required:
+            self.warnings.append(
+                f"the file requires extensions {', '.join(map(str, required))}; curveview reads only "
+                "core glTF animation data and ignores them"
+            )
 
     # -- container and JSON -------------------------------------------------------
 
