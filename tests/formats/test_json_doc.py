@@ -454,3 +454,20 @@ def test_written_documents_satisfy_the_schema(tmp_path: Path) -> None:
     assert _validate(bad, schema, schema)  # the schema rejects what the reader rejects
     bad = json.loads(text.replace('"version": 1,', '"version": 2,'))
     assert _validate(bad, schema, schema)
+
+
+@pytest.mark.parametrize("depth", [50, 900, 5000])
+def test_deeply_nested_metadata(tmp_path: Path, depth: int) -> None:
+    path = tmp_path / "deep.json"
+    nested = "[" * depth + "]" * depth
+    path.write_text(
+        '{"format": "curveview-document", "version": 1, "curves": [{"kind": "maya", "keys": [], '
+        f'"metadata": {{"deep": {nested}}}}}]}}'
+    )
+    try:
+        doc = json_doc.read(path)
+    except cv.FormatError as error:
+        assert depth > 50
+        assert "nested too deeply" in error.message
+    else:
+        assert doc.curves[0].metadata["deep"] is not None

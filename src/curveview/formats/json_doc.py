@@ -152,6 +152,8 @@ def read(path: Path) -> Document:
         raise FormatError(path, "invalid JSON: nested too deeply") from None
     try:
         return _document(path, data)
+    except RecursionError:
+        raise FormatError(path, "values nested too deeply to check") from None
     except _FieldError as invalid:
         line = _line_of(text, invalid.path)
         where = invalid.path or "document"
@@ -541,6 +543,14 @@ def write(document: Document, path: Path) -> None:
         If a curve is neither a :class:`MayaCurve` nor a :class:`HoudiniChannel`.
     """
     path = Path(path)
+    try:
+        text = _document_text(path, document)
+    except RecursionError:
+        raise FormatError(path, "metadata nested too deeply to write") from None
+    path.write_text(text, encoding="utf-8")
+
+
+def _document_text(path: Path, document: Document) -> str:
     lines = ["{"]
     header = {
         "format": FORMAT_NAME,
@@ -558,7 +568,7 @@ def write(document: Document, path: Path) -> None:
         lines.extend(_curve_lines(path, curve, i, last=i == len(document.curves) - 1))
     lines.append("  ]")
     lines.append("}")
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return "\n".join(lines) + "\n"
 
 
 def _curve_lines(path: Path, curve: Any, index: int, last: bool) -> list[str]:
