@@ -724,8 +724,9 @@ def test_check_progress_bar_for_many_files(
 
 
 def test_check_corpus(capsys: pytest.CaptureFixture[str], corpus: Path) -> None:
-    """Every Houdini corpus channel converts to Maya within tolerance, except the
-    expression segments of cgru_distrib_pyro_save_slices_exprsegments.chn."""
+    """Every Houdini corpus channel converts to Maya within tolerance, except those
+    driven by expressions curveview does not evaluate: the '$FEND+1' segment and the
+    one-key expression channels ('$FSTART', chs(), '@force', '$T') named below."""
     files = [
         *sorted((corpus / "houdini").glob("*.chn")),
         corpus / "houdini" / "sidefxlabs_simple_shapes.1.0.hip",
@@ -733,9 +734,19 @@ def test_check_corpus(capsys: pytest.CaptureFixture[str], corpus: Path) -> None:
     ]
     status, out, err = run(capsys, "check", *map(str, files))
     assert status == 1, err
-    off = [row for row in check_rows(out) if row[5] != "ok"]
-    assert [row[1] for row in off] == ["cgru_distrib_pyro_save_slices_exprsegments/f2"]
-    assert off[0][6] == "unevaluated_expression"
+    rows = check_rows(out)
+    assert len(rows) == 48
+    off = {row[1]: row[6] for row in rows if row[5] != "ok"}
+    assert off == {
+        "cgru_distrib_pyro_save_slices_exprsegments/f1": "not_evaluated",
+        "cgru_distrib_pyro_save_slices_exprsegments/f2": "unevaluated_expression",
+        "cgru_distrib_pyro_save_slices_exprsegments/sopoutput": "not_evaluated",
+        "cgru_pdg_uniformforce1_constant/forcex": "not_evaluated",
+        "timeshift1/time": "not_evaluated",
+        "timeshift1/frange1": "not_evaluated",
+    }
+    # Everything else is exact to float rounding.
+    assert all(float(row[3]) < 1e-12 for row in rows if row[5] == "ok")
 
 
 # -- the window command --------------------------------------------------------------------------
