@@ -392,6 +392,11 @@ def _strip_ticks(top: float, many: bool) -> list[tuple[float, str]]:
 
 
 def _strip_title(report: Report, font_px: int) -> str:
+    if not math.isfinite(report.max_abs_error):
+        return (
+            f"<span style='color:{SHADE_COLOUR_HEX}'>Houdini is not evaluated here (an expression): "
+            "no difference to show</span>"
+        )
     text = (
         f"<span style='color:{TEXT_COLOUR}'>largest |Maya − Houdini| = "
         f"<b style='color:{DIFFERENCE_COLOUR}'>{_fmt(report.max_abs_error)}</b>"
@@ -447,6 +452,11 @@ def _header_html(
 def _reasons_html(report: Report, max_lines: int) -> str:
     """The non-exact segments and their reasons: one line each, or one line per reason code when many."""
     off = [s for s in report.segments if not s.exact]
+    if not off and not math.isfinite(report.max_abs_error):
+        return (
+            f"<span style='color:{SHADE_COLOUR_HEX}'>■</span> The Houdini channel is not evaluated anywhere "
+            "(its value comes from an expression curveview does not evaluate); the key's stored value is drawn."
+        )
     if not off:
         return f"<span style='color:{DIM_TEXT_COLOUR}'>Every segment converts exactly (no non-exact case of SEMANTICS §2).</span>"
     mark = f"<span style='color:{SHADE_COLOUR_HEX}'>■</span>"
