@@ -1,0 +1,772 @@
+"""The two curve plots: Maya (frames, angle and weight) and Houdini (seconds, slope and accel).
+
+Each plot draws, from the model and the shared :class:`~curveview.gui.sampling.Sampler`:
+
+* the curve as its package evaluates it, and the other package's curve as a
+  faint dashed overlay;
+* the keys, and the keys' in and out handles with a line from the key;
+* a vertical time cursor.
+
+Keys and handles are hit-tested in screen pixels, never in data units, so a
+handle stays grabbable on a short span with large values.  A handle shorter
+than :data:`MIN_HANDLE_PX` on screen is drawn lengthened (hollow marker)
+through an invertible map, so it can always be grabbed and the dragged point
+stays under the mouse.
+
+Mouse (as in Maya's Graph Editor and Houdini's Animation Editor): left-drag a
+key or handle to edit it (Shift keeps the drag to one axis), left-drag on
+empty space to box-select, click to select (Shift adds, Ctrl toggles),
+double-click on the curve to insert a key, middle-drag to pan, right-drag to
+zoom, wheel to zoom; with Maya-style navigation on, Alt+left/middle-drag pans
+and Alt+right-drag zooms.
+"""
+
+# Qt and pyqtgraph names (mouseDragEvent, sigRangeChanged...) are camelCase.
+# ruff: noqa: N802, N803, N815
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pyqtgraph as pg
+from numpy.typing import NDArray
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QColor, QPen
+from PySide6.QtWidgets import QGraphicsRectItem, QMenu, QWidget
+
+from curveview.gui import theme
+from curveview.gui.items import Markers, PixelCurve
+from curveview.gui.model import EditorModel
+from curveview.gui.sampling import Sampler
+from curveview.gui.state import MAYA, CurveState
+
+FloatArray = NDArray[np.float64]
+
+#: Shortest handle drawn on screen, in pixels; shorter handles are drawn lengthened.
+MIN_HANDLE_PX = 14.0
+#: Screen length of a handle whose true length is infinite (vertical non-weighted tangent).
+VERTICAL_HANDLE_PX = 40.0
+#: "auto" handle mode: every visible key's handles while at most this many keys are visible.
+AUTO_HANDLE_KEYS = 150
+#: ... and while visible keys are at least this far apart on screen (median, pixels).
+AUTO_HANDLE_SPACING_PX = 10.0
+
+
+@dataclass
+class PlotOptions:
+    """Options the window's View menu sets, shared by both plots.
+
+    Attributes
+    ----------
+    handles
+        ``"auto"`` (every visible key's handles when they are legible, else the
+        selected keys'), ``"all"`` or ``"selected"``.
+    snap_frames
+        Keys dragged in time snap to whole frames.
+    alt_navigation
+        Maya-style Alt+drag navigation.
+    unify
+        A key whose in and out tangents are aligned stays smooth when one handle is dragged.
+    houdini_axis
+        ``"seconds"`` ((F-1)/fps) or ``"frames"`` on the Houdini plot's time axis.
+    """
+
+    handles: str = "auto"
+    snap_frames: bool = True
+    alt_navigation: bool = True
+    unify: bool = True
+    houdini_axis: str = "seconds"
+    listeners: list[Callable[[], None]] = field(default_factory=list, repr=False)
+
+    def changed(self) -> None:
+        """Tell the plots an option changed."""
+        for listener in self.listeners:
+            listener()
+
+
+@dataclass(frozen=True)
+class Hit:
+    """What is under the mouse: a key, or a key's ``in``/``out`` handle."""
+
+    kind: str
+    index: int
+    side: str = ""
+
+
+@dataclass(frozen=True)
+class ViewMap:
+    """The affine map from view (data) coordinates to scene pixels of one ViewBox."""
+
+    ox: float
+    oy: float
+    sx: float
+    sy: float
+
+    @staticmethod
+    def of(vb: pg.ViewBox) -> ViewMap:
+        """The current map of ``vb``."""
+        p0 = vb.mapViewToScene(QPointF(0.0, 0.0))
+        p1 = vb.mapViewToScene(QPointF(1.0, 1.0))
+        sx = p1.x() - p0.x()
+        sy = p1.y() - p0.y()
+        return ViewMap(p0.x(), p0.y(), sx if sx else 1.0, sy if sy else -1.0)
+
+    def to_scene(self, x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """View to scene pixels."""
+        return self.ox + x * self.sx, self.oy + y * self.sy
+
+    def to_view(self, px: float, py: float) -> tuple[float, float]:
+        """Scene pixels to view."""
+        return (px - self.ox) / self.sx, (py - self.oy) / self.sy
+
+
+def display_length(true_px: FloatArray) -> FloatArray:
+    """On-screen length of a handle whose true length is ``true_px`` pixels (invertible, >= MIN)."""
+    lmin = MIN_HANDLE_PX
+    out = np.where(true_px < 2.0 * lmin, lmin + true_px / 2.0, true_px)
+    return np.where(np.isfinite(true_px), out, VERTICAL_HANDLE_PX)
+
+
+def true_length(display_px: float) -> float:
+    """Inverse of :func:`display_length`: the true length of a handle dragged to ``display_px``."""
+    lmin = MIN_HANDLE_PX
+    if display_px >= 2.0 * lmin:
+        return display_px
+    return max(2.0 * (display_px - lmin), 0.0)
+
+
+@dataclass
+class Geometry:
+    """Where keys and handles are on screen right now (scene pixels), for drawing and hit-testing."""
+
+    keys: NDArray[np.intp]
+    key_x: FloatArray
+    key_y: FloatArray
+    key_px: FloatArray
+    key_py: FloatArray
+    handle_key: NDArray[np.intp]
+    handle_side: NDArray[np.int8]  # 0 in, 1 out
+    handle_active: NDArray[np.bool_]
+    handle_lengthened: NDArray[np.bool_]
+    anchor_x: FloatArray
+    anchor_y: FloatArray
+    handle_px: FloatArray
+    handle_py: FloatArray
+    handle_x: FloatArray  # drawn end, view coordinates
+    handle_y: FloatArray
+
+
+class HoudiniTimeAxis(pg.AxisItem):
+    """Houdini's time axis: ticks at round seconds, labelled ``(F - 1) / fps``; or plain frames."""
+
+    def __init__(self, fps: float = 24.0, mode: str = "seconds") -> None:
+        super().__init__("bottom")
+        self.fps = fps
+        self.mode = mode
+        self.enableAutoSIPrefix(False)
+
+    def set_mode(self, mode: str, fps: float) -> None:
+        """``"seconds"`` or ``"frames"``, and the frame rate."""
+        self.mode = mode
+        self.fps = fps
+        self.setLabel("time (s) = (F − 1) / fps" if mode == "seconds" else "frame (Houdini)")
+        self.picture = None
+        self.update()
+
+    def tickValues(
+        self, minVal: float, maxVal: float, size: float
+    ) -> list[tuple[float, list[float]]]:
+        """Ticks at round seconds, placed at their frames."""
+        if self.mode != "seconds":
+            return super().tickValues(minVal, maxVal, size)
+        fps = self.fps
+        levels = super().tickValues((minVal - 1.0) / fps, (maxVal - 1.0) / fps, size)
+        return [(spacing * fps, [v * fps + 1.0 for v in values]) for spacing, values in levels]
+
+    def tickStrings(self, values: list[float], scale: float, spacing: float) -> list[str]:
+        """Seconds, with as many decimals as the tick spacing needs."""
+        if self.mode != "seconds":
+            return super().tickStrings(values, scale, spacing)
+        step = spacing / self.fps
+        decimals = max(0, min(6, -math.floor(math.log10(step)) if step > 0 else 0))
+        return [f"{(v - 1.0) / self.fps:.{decimals}f}" for v in values]
+
+
+class EditViewBox(pg.ViewBox):
+    """A ViewBox whose mouse handling belongs to its :class:`CurvePlot` (editing first, then navigation)."""
+
+    def __init__(self) -> None:
+        super().__init__(enableMenu=False)
+        self.plot: CurvePlot | None = None
+
+    def mouseClickEvent(self, ev: object) -> None:
+        """Select, insert, or show the context menu."""
+        if self.plot is not None and self.plot.on_click(ev):
+            return
+        super().mouseClickEvent(ev)
+
+    def mouseDragEvent(self, ev: object, axis: int | None = None) -> None:
+        """Drag keys and handles, box-select, or navigate."""
+        if axis is None and self.plot is not None and self.plot.on_drag(ev):
+            return
+        super().mouseDragEvent(ev, axis)
+
+
+class CurvePlot(pg.PlotWidget):
+    """One package's plot of the current curve.
+
+    Parameters
+    ----------
+    model
+        The editor model (the keys' only home).
+    sampler
+        Shared samples of both curves over the visible frames.
+    package
+        ``"maya"`` or ``"houdini"``.
+    options
+        The window's shared plot options.
+    """
+
+    cursorMoved = Signal(float)
+    hoverFrame = Signal(float)
+
+    def __init__(
+        self,
+        model: EditorModel,
+        sampler: Sampler,
+        package: str,
+        options: PlotOptions,
+        parent: QWidget | None = None,
+    ) -> None:
+        self.vb = EditViewBox()
+        self.time_axis = HoudiniTimeAxis() if package != MAYA else None
+        axis_items = {"bottom": self.time_axis} if self.time_axis is not None else None
+        super().__init__(
+            parent=parent, viewBox=self.vb, axisItems=axis_items, background=theme.PLOT_BACKGROUND
+        )
+        self.vb.plot = self
+        self.model = model
+        self.sampler = sampler
+        self.package = package
+        self.options = options
+        self.context_menu: Callable[[], QMenu | None] | None = None
+        item = self.getPlotItem()
+        item.hideButtons()
+        item.setMenuEnabled(False)
+        item.showGrid(x=True, y=True, alpha=theme.GRID_ALPHA)
+        item.getAxis("left").setWidth(58)
+        own = theme.package_colour(package)
+        other = theme.HOUDINI if package == MAYA else theme.MAYA
+        if package == MAYA:
+            item.setLabel("bottom", "frame (Maya)")
+        else:
+            assert self.time_axis is not None
+            self.time_axis.set_mode(options.houdini_axis, 24.0)
+        item.setLabel("left", "value")
+        self._title_base = (
+            f'<span style="color:{own};font-weight:600">{"Maya" if package == MAYA else "Houdini"}</span>'
+            f'<span style="color:#9A9A9A"> — {"frames · angle & weight" if package == MAYA else "seconds · slope & accel"}'
+            f' · </span><span style="color:{other}">{"Houdini" if package == MAYA else "Maya"} dashed</span>'
+        )
+        item.setTitle(self._title_base, size="10pt")
+
+        self.overlay = PixelCurve(theme.colour(other, 150), width=1, dash=True)
+        self.curve = PixelCurve(own, width=2)
+        self.lines_inactive = PixelCurve(theme.colour(theme.INACTIVE, 150), pairs=True)
+        self.lines_active = PixelCurve(theme.colour(own, 200), pairs=True)
+        self.handles_inactive = Markers(
+            "o", theme.HANDLE_SIZE - 2, theme.colour(theme.INACTIVE), "#222222"
+        )
+        self.handles_active = Markers("o", theme.HANDLE_SIZE, own, "#101010")
+        self.handles_long = Markers("o", theme.HANDLE_SIZE, QColor(0, 0, 0, 0), own)
+        symbol = "s" if package == MAYA else "o"
+        self.keys = Markers(symbol, theme.KEY_SIZE, theme.KEY, "#101010")
+        self.keys_selected = Markers(symbol, theme.KEY_SIZE + 1, theme.SELECT, "#101010")
+        self.untied = Markers("d", theme.KEY_SIZE - 2, QColor(0, 0, 0, 0), theme.KEY)
+        self.cursor = pg.InfiniteLine(
+            angle=90, movable=False, pen=pg.mkPen(theme.CURSOR, width=1, style=Qt.PenStyle.DashLine)
+        )
+        for z, it in enumerate(
+            (
+                self.overlay,
+                self.curve,
+                self.lines_inactive,
+                self.lines_active,
+                self.handles_inactive,
+                self.handles_active,
+                self.handles_long,
+                self.untied,
+                self.keys,
+                self.keys_selected,
+            )
+        ):
+            it.setZValue(10 + z)
+            self.addItem(it, ignoreBounds=True)
+        self.cursor.setZValue(5)
+        self.addItem(self.cursor, ignoreBounds=True)
+        self.rubber = QGraphicsRectItem()
+        self.rubber.setPen(QPen(QColor(theme.SELECT), 1, Qt.PenStyle.DashLine))
+        self.rubber.setBrush(QColor(240, 228, 66, 30))
+        self.rubber.setZValue(1e9)
+        self.rubber.hide()
+        self.vb.addItem(self.rubber, ignoreBounds=True)
+        self.rubber.setParentItem(self.vb)
+        self._geometry: Geometry | None = None
+        self._drag: dict[str, object] | None = None
+        self.vb.sigRangeChanged.connect(self._range_changed)
+        self.setMouseTracking(True)
+        self.scene().sigMouseMoved.connect(self._mouse_moved)
+
+    # -- drawing ------------------------------------------------------------------------
+
+    def redraw_curves(self) -> None:
+        """Draw both packages' curves from the sampler."""
+        s = self.sampler
+        own, other = (s.maya, s.houdini) if self.package == MAYA else (s.houdini, s.maya)
+        self.curve.setData(s.x, own)
+        self.overlay.setData(s.x, other)
+
+    def redraw_keys(self) -> None:
+        """Draw keys and handles from the model (in screen pixels for the current view)."""
+        geo = self.geometry()
+        self._geometry = geo
+        if geo is None:
+            for it in (
+                self.keys,
+                self.keys_selected,
+                self.untied,
+                self.handles_active,
+                self.handles_inactive,
+                self.handles_long,
+            ):
+                it.setData(np.zeros(0), np.zeros(0))
+            self.lines_active.setData(np.zeros(0), np.zeros(0))
+            self.lines_inactive.setData(np.zeros(0), np.zeros(0))
+            return
+        sel = np.isin(
+            geo.keys,
+            np.fromiter(self.model.selection, dtype=np.intp, count=len(self.model.selection)),
+        )
+        self.keys.setData(geo.key_x[~sel], geo.key_y[~sel])
+        self.keys_selected.setData(geo.key_x[sel], geo.key_y[sel])
+        state = self.model.state()
+        if self.package != MAYA and state is not None:
+            untied = state.h_in_values[geo.keys] != state.h_values[geo.keys]
+            self.untied.setData(geo.key_x[untied], state.h_in_values[geo.keys][untied])
+        else:
+            self.untied.setData(np.zeros(0), np.zeros(0))
+        act = geo.handle_active
+        long_ = geo.handle_lengthened
+        self.handles_active.setData(geo.handle_x[act & ~long_], geo.handle_y[act & ~long_])
+        self.handles_long.setData(geo.handle_x[act & long_], geo.handle_y[act & long_])
+        self.handles_inactive.setData(geo.handle_x[~act], geo.handle_y[~act])
+        self.lines_active.setData(
+            *_pairs(geo.anchor_x[act], geo.anchor_y[act], geo.handle_x[act], geo.handle_y[act])
+        )
+        self.lines_inactive.setData(
+            *_pairs(geo.anchor_x[~act], geo.anchor_y[~act], geo.handle_x[~act], geo.handle_y[~act])
+        )
+
+    def set_cursor(self, frame: float) -> None:
+        """Move the time cursor."""
+        self.cursor.setValue(frame)
+
+    def update_axis(self, fps: float) -> None:
+        """Houdini axis mode and frame rate."""
+        if self.time_axis is not None:
+            self.time_axis.set_mode(self.options.houdini_axis, fps)
+
+    def _range_changed(self) -> None:
+        self.redraw_keys()
+
+    # -- geometry -------------------------------------------------------------------------
+
+    def key_values(self, state: CurveState) -> FloatArray:
+        """Key values as this package shows them (Houdini: the value leaving the key)."""
+        return state.maya_values if self.package == MAYA else state.h_values
+
+    def geometry(self) -> Geometry | None:
+        """Screen positions of the visible keys and of the handles shown."""
+        state = self.model.state()
+        if state is None or state.n_keys == 0:
+            return None
+        vm = ViewMap.of(self.vb)
+        rect = self.vb.viewRect()
+        margin = 0.1 * rect.width()
+        frames = state.frames
+        i0 = int(np.searchsorted(frames, rect.left() - margin, side="left"))
+        i1 = int(np.searchsorted(frames, rect.right() + margin, side="right"))
+        keys = np.arange(i0, i1, dtype=np.intp)
+        key_x = frames[keys]
+        key_y = self.key_values(state)[keys]
+        key_px, key_py = vm.to_scene(key_x, key_y)
+        shown = self._handle_keys(keys, key_px)
+        if shown.size:
+            geo_h = self._handles(state, shown, vm)
+        else:
+            e = np.zeros(0)
+            geo_h = (
+                np.zeros(0, np.intp),
+                np.zeros(0, np.int8),
+                np.zeros(0, bool),
+                np.zeros(0, bool),
+                e,
+                e,
+                e,
+                e,
+                e,
+                e,
+            )
+        return Geometry(keys, key_x, key_y, key_px, key_py, *geo_h)
+
+    def _handle_keys(self, keys: NDArray[np.intp], key_px: FloatArray) -> NDArray[np.intp]:
+        mode = self.options.handles
+        selected = np.fromiter(
+            sorted(self.model.selection), dtype=np.intp, count=len(self.model.selection)
+        )
+        if mode == "selected":
+            return selected
+        if mode == "all":
+            return keys
+        visible = keys.size
+        spacing = float(np.median(np.diff(key_px))) if visible > 1 else math.inf
+        if visible <= AUTO_HANDLE_KEYS and spacing >= AUTO_HANDLE_SPACING_PX:
+            return keys
+        return selected
+
+    def _handles(self, state: CurveState, keys: NDArray[np.intp], vm: ViewMap) -> tuple:
+        fps = state.fps
+        frames = state.frames[keys]
+        m_in, m_out, h_in, h_out = state.handle_active()
+        if self.package == MAYA:
+            in_t = np.radians(state.maya_in_angle[keys])
+            out_t = np.radians(state.maya_out_angle[keys])
+            dirs = (-np.cos(in_t), -np.sin(in_t), np.cos(out_t), np.sin(out_t))
+            lengths = (state.maya_in_weight[keys], state.maya_out_weight[keys])
+            anchors = (state.maya_values[keys], state.maya_values[keys])
+            active = (m_in[keys], m_out[keys])
+        else:
+            si, so = state.h_in_slope[keys], state.h_out_slope[keys]
+            ni, no = np.sqrt(1.0 + si**2), np.sqrt(1.0 + so**2)
+            # Direction in (frames, value) and length in (frames, value) of A (1, S)/sqrt(1+S^2) seconds.
+            di = np.hypot(fps, si)
+            do = np.hypot(fps, so)
+            dirs = (-fps / di, -si / di, fps / do, so / do)
+            lengths = (state.h_in_accel[keys] / ni * di, state.h_out_accel[keys] / no * do)
+            anchors = (state.h_in_values[keys], state.h_values[keys])
+            active = (h_in[keys], h_out[keys])
+        out: list[list[FloatArray]] = [[] for _ in range(10)]
+        for side in (0, 1):
+            ux, uy = dirs[2 * side], dirs[2 * side + 1]
+            # Unit direction on screen and the handle's true screen length.
+            pxv, pyv = ux * vm.sx, uy * vm.sy
+            norm = np.hypot(pxv, pyv)
+            norm = np.where(norm > 0, norm, 1.0)
+            true_px = lengths[side] * norm
+            shown = display_length(true_px)
+            ax_, ay_ = vm.to_scene(frames, anchors[side])
+            hpx = ax_ + pxv / norm * shown
+            hpy = ay_ + pyv / norm * shown
+            hx, hy = vm.to_view(hpx, hpy)
+            lengthened = ~(np.isfinite(true_px) & (true_px >= 2.0 * MIN_HANDLE_PX))
+            for j, arr in enumerate(
+                (
+                    keys,
+                    np.full(keys.shape, side, np.int8),
+                    active[side],
+                    lengthened,
+                    frames,
+                    anchors[side],
+                    hpx,
+                    hpy,
+                    hx,
+                    hy,
+                )
+            ):
+                out[j].append(np.asarray(arr))
+        return tuple(np.concatenate(parts) for parts in out)
+
+    # -- hit-testing ------------------------------------------------------------------------
+
+    def hit_test(self, scene_pos: QPointF) -> Hit | None:
+        """The key or handle within :data:`theme.HIT_RADIUS` screen pixels of ``scene_pos``."""
+        geo = self.geometry()
+        self._geometry = geo
+        if geo is None:
+            return None
+        x, y = scene_pos.x(), scene_pos.y()
+        radius = theme.HIT_RADIUS
+        best: tuple[float, Hit] | None = None
+        if geo.keys.size:
+            d = np.hypot(geo.key_px - x, geo.key_py - y)
+            i = int(np.argmin(d))
+            if d[i] <= radius:
+                best = (float(d[i]), Hit("key", int(geo.keys[i])))
+        if geo.handle_key.size:
+            d = np.hypot(geo.handle_px - x, geo.handle_py - y)
+            selected = np.isin(geo.handle_key, list(self.model.selection))
+            score = d - np.where(selected, 3.0, 0.0)
+            j = int(np.argmin(score))
+            if d[j] <= radius and (best is None or score[j] < best[0]):
+                side = "in" if geo.handle_side[j] == 0 else "out"
+                best = (float(score[j]), Hit("handle", int(geo.handle_key[j]), side))
+        return best[1] if best else None
+
+    def handle_scene_pos(self, index: int, side: str) -> QPointF | None:
+        """Where handle ``side`` of key ``index`` is drawn (scene pixels), or None if not shown."""
+        geo = self.geometry()
+        if geo is None:
+            return None
+        want = 0 if side == "in" else 1
+        hit = np.flatnonzero((geo.handle_key == index) & (geo.handle_side == want))
+        if hit.size == 0:
+            return None
+        return QPointF(float(geo.handle_px[hit[0]]), float(geo.handle_py[hit[0]]))
+
+    def key_scene_pos(self, index: int) -> QPointF | None:
+        """Where key ``index`` is drawn (scene pixels)."""
+        state = self.model.state()
+        if state is None:
+            return None
+        vm = ViewMap.of(self.vb)
+        px, py = vm.to_scene(
+            state.frames[index : index + 1], self.key_values(state)[index : index + 1]
+        )
+        return QPointF(float(px[0]), float(py[0]))
+
+    # -- mouse ----------------------------------------------------------------------------
+
+    def on_click(self, ev: object) -> bool:
+        """Selection, insertion and the context menu."""
+        button = ev.button()  # type: ignore[attr-defined]
+        mods = ev.modifiers()  # type: ignore[attr-defined]
+        if button == Qt.MouseButton.RightButton:
+            menu = self.context_menu() if self.context_menu else None
+            if menu is not None:
+                ev.accept()  # type: ignore[attr-defined]
+                menu.popup(ev.screenPos().toPoint())  # type: ignore[attr-defined]
+                return True
+            return False
+        if button != Qt.MouseButton.LeftButton:
+            return False
+        ev.accept()  # type: ignore[attr-defined]
+        if ev.double():  # type: ignore[attr-defined]
+            self._insert_at(ev.scenePos())  # type: ignore[attr-defined]
+            return True
+        hit = self.hit_test(ev.scenePos())  # type: ignore[attr-defined]
+        add = bool(mods & Qt.KeyboardModifier.ShiftModifier)
+        toggle = bool(mods & Qt.KeyboardModifier.ControlModifier)
+        current = set(self.model.selection)
+        if hit is None:
+            if not (add or toggle):
+                self.model.set_selection(())
+            return True
+        if toggle:
+            current ^= {hit.index}
+        elif add:
+            current |= {hit.index}
+        else:
+            current = {hit.index}
+        self.model.set_selection(current)
+        return True
+
+    def _insert_at(self, scene_pos: QPointF) -> None:
+        state = self.model.state()
+        if state is None:
+            return
+        vm = ViewMap.of(self.vb)
+        frame, _ = vm.to_view(scene_pos.x(), scene_pos.y())
+        m, h = state.evaluate(np.array([frame]))
+        value = float(m[0] if self.package == MAYA else h[0])
+        _, py = vm.to_scene(np.array([frame]), np.array([value]))
+        if not math.isfinite(value) or abs(float(py[0]) - scene_pos.y()) > 2.0 * theme.HIT_RADIUS:
+            self.model.message.emit("Double-click on the curve to insert a key")
+            return
+        if self.options.snap_frames:
+            frame = float(round(frame))
+        self.model.insert_key(frame, self.package)
+
+    def on_drag(self, ev: object) -> bool:
+        """Returns True when the drag edits (keys, handles, box-select); False lets the ViewBox navigate."""
+        if ev.isStart():  # type: ignore[attr-defined]
+            self._drag = self._start_drag(ev)
+        drag = self._drag
+        if drag is None:
+            return False
+        ev.accept()  # type: ignore[attr-defined]
+        mode = drag["mode"]
+        if mode == "box":
+            self._drag_box(ev, drag)
+        elif mode == "key":
+            self._drag_keys(ev, drag)
+        elif mode == "handle":
+            self._drag_handle(ev, drag)
+        if ev.isFinish():  # type: ignore[attr-defined]
+            self._drag = None
+            if mode in ("key", "handle"):
+                self.model.end_drag()
+        return True
+
+    def _start_drag(self, ev: object) -> dict[str, object] | None:
+        button = ev.button()  # type: ignore[attr-defined]
+        mods = ev.modifiers()  # type: ignore[attr-defined]
+        if button != Qt.MouseButton.LeftButton:
+            return None
+        if self.options.alt_navigation and mods & Qt.KeyboardModifier.AltModifier:
+            return None  # Maya-style: Alt+left-drag pans (the ViewBox's left-drag)
+        start = ev.buttonDownScenePos()  # type: ignore[attr-defined]
+        hit = self.hit_test(start)
+        state = self.model.state()
+        if hit is None or state is None:
+            return {"mode": "box", "start": start, "mods": mods}
+        vm = ViewMap.of(self.vb)
+        if hit.kind == "key":
+            if hit.index not in self.model.selection:
+                self.model.set_selection({hit.index})
+            origins = {i: state.source_keys[i] for i in sorted(self.model.selection)}
+            self.model.begin_drag()
+            return {
+                "mode": "key",
+                "start": start,
+                "vm": vm,
+                "grab": hit.index,
+                "origins": origins,
+                "frames": state.frames.copy(),
+            }
+        if hit.index not in self.model.selection:
+            self.model.set_selection({hit.index})
+        anchor = self._anchor(state, hit.index, hit.side)
+        apx, apy = vm.to_scene(np.array([state.frames[hit.index]]), np.array([anchor]))
+        handle = self.handle_scene_pos(hit.index, hit.side) or start
+        if self.package == MAYA:
+            smooth = abs(state.maya_in_angle[hit.index] - state.maya_out_angle[hit.index]) < 1e-9
+        else:
+            smooth = state.h_in_slope[hit.index] == state.h_out_slope[hit.index]
+        self.model.begin_drag()
+        return {
+            "mode": "handle",
+            "start": start,
+            "hit": hit,
+            "anchor": (float(apx[0]), float(apy[0])),
+            "offset": (handle.x() - start.x(), handle.y() - start.y()),
+            "smooth": bool(smooth and self.options.unify),
+        }
+
+    def _anchor(self, state: CurveState, index: int, side: str) -> float:
+        if self.package == MAYA:
+            return float(state.maya_values[index])
+        return float(state.h_in_values[index] if side == "in" else state.h_values[index])
+
+    def _constrained(self, ev: object, start: QPointF) -> QPointF:
+        pos = ev.scenePos()  # type: ignore[attr-defined]
+        if ev.modifiers() & Qt.KeyboardModifier.ShiftModifier:  # type: ignore[attr-defined]
+            dx, dy = pos.x() - start.x(), pos.y() - start.y()
+            return (
+                QPointF(pos.x(), start.y()) if abs(dx) >= abs(dy) else QPointF(start.x(), pos.y())
+            )
+        return pos
+
+    def _drag_box(self, ev: object, drag: dict[str, object]) -> None:
+        start = drag["start"]
+        assert isinstance(start, QPointF)
+        pos = ev.scenePos()  # type: ignore[attr-defined]
+        a = self.vb.mapFromScene(start)
+        b = self.vb.mapFromScene(pos)
+        self.rubber.setRect(QRectF(a, b).normalized())
+        self.rubber.show()
+        if not ev.isFinish():  # type: ignore[attr-defined]
+            return
+        self.rubber.hide()
+        geo = self.geometry()
+        if geo is None:
+            return
+        x0, x1 = sorted((start.x(), pos.x()))
+        y0, y1 = sorted((start.y(), pos.y()))
+        inside = (geo.key_px >= x0) & (geo.key_px <= x1) & (geo.key_py >= y0) & (geo.key_py <= y1)
+        picked = set(int(k) for k in geo.keys[inside])
+        mods = drag["mods"]
+        current = set(self.model.selection)
+        if mods & Qt.KeyboardModifier.ControlModifier:  # type: ignore[operator]
+            current ^= picked
+        elif mods & Qt.KeyboardModifier.ShiftModifier:  # type: ignore[operator]
+            current |= picked
+        else:
+            current = picked
+        self.model.set_selection(current)
+
+    def _drag_keys(self, ev: object, drag: dict[str, object]) -> None:
+        start = drag["start"]
+        vm = drag["vm"]
+        assert isinstance(start, QPointF) and isinstance(vm, ViewMap)
+        pos = self._constrained(ev, start)
+        x0, y0 = vm.to_view(start.x(), start.y())
+        x1, y1 = vm.to_view(pos.x(), pos.y())
+        origins = drag["origins"]
+        frames = drag["frames"]
+        grab = drag["grab"]
+        assert (
+            isinstance(origins, dict) and isinstance(frames, np.ndarray) and isinstance(grab, int)
+        )
+        dframe = x1 - x0
+        if self.options.snap_frames:
+            dframe = round(frames[grab] + dframe) - frames[grab]
+        lo, hi = _frame_delta_bounds(frames, sorted(origins), self.options.snap_frames)
+        dframe = min(max(dframe, lo), hi)
+        self.model.move_keys(origins, float(dframe), float(y1 - y0))
+
+    def _drag_handle(self, ev: object, drag: dict[str, object]) -> None:
+        start = drag["start"]
+        hit = drag["hit"]
+        assert isinstance(start, QPointF) and isinstance(hit, Hit)
+        pos = self._constrained(ev, start)
+        ox, oy = drag["offset"]  # type: ignore[misc]
+        ax_, ay_ = drag["anchor"]  # type: ignore[misc]
+        mx, my = pos.x() + ox - ax_, pos.y() + oy - ay_
+        shown = math.hypot(mx, my)
+        if shown == 0.0:
+            return
+        scale = true_length(shown) / shown
+        vm = ViewMap.of(self.vb)
+        dx = mx * scale / vm.sx
+        dy = my * scale / vm.sy
+        self.model.set_handle(self.package, hit.index, hit.side, dx, dy, unify=bool(drag["smooth"]))
+
+    def _mouse_moved(self, scene_pos: QPointF) -> None:
+        if self.vb.sceneBoundingRect().contains(scene_pos):
+            x, _ = ViewMap.of(self.vb).to_view(scene_pos.x(), scene_pos.y())
+            self.hoverFrame.emit(x)
+
+
+def _pairs(
+    x0: FloatArray, y0: FloatArray, x1: FloatArray, y1: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    x = np.empty(2 * x0.size)
+    y = np.empty(2 * x0.size)
+    x[0::2], x[1::2] = x0, x1
+    y[0::2], y[1::2] = y0, y1
+    return x, y
+
+
+def _frame_delta_bounds(frames: FloatArray, selected: list[int], snap: bool) -> tuple[float, float]:
+    """Range of frame deltas that keeps the selected keys strictly between their unselected neighbours."""
+    sel = set(selected)
+    lo, hi = -math.inf, math.inf
+    gap = 1.0 if snap else 1e-3
+    n = frames.size
+    for i in selected:
+        if i > 0 and i - 1 not in sel:
+            lo = max(lo, frames[i - 1] - frames[i] + gap)
+        if i < n - 1 and i + 1 not in sel:
+            hi = min(hi, frames[i + 1] - frames[i] - gap)
+    if lo > hi:
+        return 0.0, 0.0
+    if snap:
+        lo_i = math.ceil(lo) if math.isfinite(lo) else lo
+        hi_i = math.floor(hi) if math.isfinite(hi) else hi
+        if lo_i > hi_i:
+            return 0.0, 0.0
+        return lo_i, hi_i
+    return lo, hi

@@ -1,0 +1,195 @@
+"""The difference strip: ``|Maya - Houdini|`` over frames, under the plots.
+
+The line is the difference of the two curves at the plots' own samples (both
+evaluated by the core, so it is what the plots show).  The largest
+difference, its frame and the shaded segments come from
+:func:`curveview.bridge.compare` (through :class:`~curveview.gui.state.CurveState`'s
+report): segments with a non-exact reason are shaded, and hovering one shows
+its reasons.  Clicking or dragging in the strip moves the time cursor.
+"""
+
+# Qt and pyqtgraph names (mouseDragEvent, sigRangeChanged...) are camelCase.
+# ruff: noqa: N802, N815
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QPointF, Qt, Signal
+from PySide6.QtGui import QCursor
+from PySide6.QtWidgets import QLabel, QToolTip, QVBoxLayout, QWidget
+
+from curveview.gui import theme
+from curveview.gui.items import PixelCurve, XRegions
+from curveview.gui.model import EditorModel
+from curveview.gui.sampling import Sampler
+from curveview.gui.state import reconstructed_notes
+
+#: Smallest top of the strip's value axis: differences below it read as zero.
+MIN_TOP = 1e-6
+
+
+class _StripViewBox(pg.ViewBox):
+    def __init__(self, strip: DifferenceStrip) -> None:
+        super().__init__(enableMenu=False)
+        self.strip = strip
+        self.setMouseEnabled(x=False, y=False)
+
+    def mouseClickEvent(self, ev: object) -> None:
+        if ev.button() == Qt.MouseButton.LeftButton:  # type: ignore[attr-defined]
+            ev.accept()  # type: ignore[attr-defined]
+            self.strip.scrub(self.mapSceneToView(ev.scenePos()).x())  # type: ignore[attr-defined]
+            return
+        super().mouseClickEvent(ev)
+
+    def mouseDragEvent(self, ev: object, axis: int | None = None) -> None:
+        if axis is None and ev.button() == Qt.MouseButton.LeftButton:  # type: ignore[attr-defined]
+            ev.accept()  # type: ignore[attr-defined]
+            self.strip.scrub(self.mapSceneToView(ev.scenePos()).x())  # type: ignore[attr-defined]
+            return
+        super().mouseDragEvent(ev, axis)
+
+    def wheelEvent(self, ev: object, axis: int | None = None) -> None:
+        ev.ignore()  # type: ignore[attr-defined]  # the strip follows the plots' frames
+
+
+class DifferenceStrip(QWidget):
+    """``|Maya - Houdini|`` with the largest difference written on it and non-exact segments shaded."""
+
+    cursorMoved = Signal(float)
+
+    def __init__(self, model: EditorModel, sampler: Sampler, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.model = model
+        self.sampler = sampler
+        self.header = QLabel()
+        self.header.setTextFormat(Qt.TextFormat.RichText)
+        self.header.setWordWrap(False)
+        self.header.setContentsMargins(8, 2, 8, 0)
+        self.readout = QLabel()
+        self.readout.setContentsMargins(8, 0, 8, 2)
+        self.readout.setStyleSheet("color: #AFAFAF;")
+        self.vb = _StripViewBox(self)
+        self.plot = pg.PlotWidget(viewBox=self.vb, background=theme.PLOT_BACKGROUND)
+        item = self.plot.getPlotItem()
+        item.hideButtons()
+        item.setMenuEnabled(False)
+        item.showGrid(x=True, y=True, alpha=theme.GRID_ALPHA)
+        item.setLabel("left", "|Δ|")
+        item.getAxis("left").setWidth(58)
+        item.setLabel("bottom", "frame")
+        self.shading = XRegions(theme.colour(theme.DIFF, theme.SHADE[3]))
+        self.line = PixelCurve(theme.DIFF, width=2)
+        self.cursor = pg.InfiniteLine(
+            angle=90, movable=False, pen=pg.mkPen(theme.CURSOR, width=1, style=Qt.PenStyle.DashLine)
+        )
+        for z, it in enumerate((self.shading, self.cursor, self.line)):
+            it.setZValue(z)
+            self.plot.addItem(it, ignoreBounds=True)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addWidget(self.header)
+        layout.addWidget(self.plot, 1)
+        layout.addWidget(self.readout)
+        self.plot.setMouseTracking(True)
+        self.plot.scene().sigMouseMoved.connect(self._hover)
+        self.shaded: list[tuple[float, float]] = []
+        self._top = 1.0
+
+    # -- drawing ------------------------------------------------------------------------
+
+    def redraw(self) -> None:
+        """Draw the difference from the sampler and fit the value axis to the visible part."""
+        s = self.sampler
+        diff = s.difference
+        self.line.setData(s.x, diff)
+        rect = self.vb.viewRect()
+        visible = (s.x >= rect.left()) & (s.x <= rect.right()) & np.isfinite(diff)
+        top = float(np.max(diff[visible])) if np.any(visible) else 0.0
+        top = max(top * 1.15, MIN_TOP)
+        if not math.isclose(top, self._top, rel_tol=0.02):
+            self._top = top
+            self.vb.setYRange(0.0, top, padding=0.0)
+        if not self.model.state() or not self.model.state().report_ready:
+            self._header_provisional(diff)
+
+    def redraw_report(self) -> None:
+        """Shading, the largest difference and the reconstructed notes, from the comparison report."""
+        state = self.model.state()
+        if state is None:
+            self.header.setText("")
+            self.shading.setData(np.zeros(0), np.zeros(0))
+            self.shaded = []
+            return
+        report = state.report
+        shaded = [
+            (s.start_frame, s.end_frame)
+            for s in report.segments
+            if not s.exact and math.isfinite(s.start_frame)
+        ]
+        self.shaded = shaded
+        self.shading.setData(np.array([a for a, _ in shaded]), np.array([b for _, b in shaded]))
+        n_bad = len(shaded)
+        if math.isfinite(report.max_abs_error):
+            largest = f"largest |Maya − Houdini| = <b>{report.max_abs_error:.4g}</b> at frame <b>{report.at_frame:g}</b>"
+        else:
+            largest = "no comparable samples"
+        parts = [f'<span style="color:{theme.DIFF}">{largest}</span>']
+        parts.append(
+            f'<span style="color:#BDBDBD">{n_bad} non-exact segment{"s" if n_bad != 1 else ""} shaded — hover for the reasons</span>'
+            if n_bad
+            else '<span style="color:#BDBDBD">every segment converts exactly</span>'
+        )
+        notes = reconstructed_notes(report)
+        if notes:
+            parts.append(
+                f'<span style="color:{theme.SELECT}">reconstructed: {", ".join(notes)}</span>'
+            )
+        self.header.setText("  ·  ".join(parts))
+
+    def _header_provisional(self, diff: np.ndarray) -> None:
+        finite = np.isfinite(diff)
+        if not np.any(finite):
+            return
+        i = int(np.argmax(np.where(finite, diff, -1.0)))
+        self.header.setText(
+            f'<span style="color:{theme.DIFF}">largest |Maya − Houdini| ≈ <b>{diff[i]:.4g}</b> at frame '
+            f'<b>{self.sampler.x[i]:.4g}</b></span>  ·  <span style="color:#8A8A8A">updating…</span>'
+        )
+
+    def set_cursor(self, frame: float) -> None:
+        """Move the time cursor and show both curves' values there."""
+        self.cursor.setValue(frame)
+        m, h = self.sampler.value_at(frame)
+        if math.isfinite(m) or math.isfinite(h):
+            self.readout.setText(
+                f"cursor frame {frame:.6g}:  Maya {m:.6g}  ·  Houdini {h:.6g}  ·  |Δ| {abs(m - h):.3g}"
+            )
+
+    def scrub(self, frame: float) -> None:
+        """Move the time cursor from the strip (click or drag)."""
+        self.cursorMoved.emit(float(frame))
+
+    # -- queries (tests and tooltips) ------------------------------------------------------
+
+    def tooltip_at(self, frame: float) -> str:
+        """The tooltip the strip shows at ``frame``: that segment's difference and reasons."""
+        state = self.model.state()
+        if state is None:
+            return ""
+        return state.segment_reason_text(frame)
+
+    def drawn(self) -> tuple[np.ndarray, np.ndarray]:
+        """The drawn line's frames and differences."""
+        return self.line.data()
+
+    def _hover(self, scene_pos: QPointF) -> None:
+        if not self.vb.sceneBoundingRect().contains(scene_pos):
+            return
+        frame = self.vb.mapSceneToView(scene_pos).x()
+        text = self.tooltip_at(frame)
+        if text:
+            QToolTip.showText(QCursor.pos(), text, self.plot)

@@ -1,0 +1,387 @@
+"""The key table: one row per key, every number typeable in either convention.
+
+Columns: frame, value, in/out tangent type; Maya in/out angle and weight;
+Houdini in/out slope and accel; in/out accel ratio (accel over the segment
+length in seconds); the Houdini function of the segment after the key.
+Typing a Maya number converts it to Houdini and the other way round (through
+the model); an entry the model refuses leaves everything unchanged and says
+why in the status bar.  The selection is the model's, shared with the plots.
+"""
+
+# Qt and pyqtgraph names (mouseDragEvent, sigRangeChanged...) are camelCase.
+# ruff: noqa: N802
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from PySide6.QtCore import (
+    QAbstractTableModel,
+    QItemSelection,
+    QItemSelectionModel,
+    QModelIndex,
+    QPersistentModelIndex,
+    Qt,
+    Signal,
+)
+from PySide6.QtGui import QColor, QFont
+from PySide6.QtWidgets import (
+    QAbstractItemView,
+    QComboBox,
+    QHeaderView,
+    QStyledItemDelegate,
+    QTableView,
+    QWidget,
+)
+
+from curveview.convert import ratio_from_accel
+from curveview.gui import theme
+from curveview.gui.model import EditError, EditorModel, segment_seconds
+from curveview.gui.state import HOUDINI, MAYA, CurveState, function_label, tangent_type_label
+from curveview.houdini import FUNCTIONS
+from curveview.maya import TANGENT_TYPES
+
+#: (field, header, package) per column; package colours the header.
+COLUMNS: tuple[tuple[str, str, str], ...] = (
+    ("frame", "Frame", ""),
+    ("value", "Value", ""),
+    ("in_type", "In type", "maya"),
+    ("out_type", "Out type", "maya"),
+    ("maya_in_angle", "Maya in angle°", "maya"),
+    ("maya_in_weight", "Maya in weight", "maya"),
+    ("maya_out_angle", "Maya out angle°", "maya"),
+    ("maya_out_weight", "Maya out weight", "maya"),
+    ("h_in_slope", "Houdini in slope", "houdini"),
+    ("h_in_accel", "Houdini in accel", "houdini"),
+    ("h_out_slope", "Houdini out slope", "houdini"),
+    ("h_out_accel", "Houdini out accel", "houdini"),
+    ("in_ratio", "In accel ratio", "houdini"),
+    ("out_ratio", "Out accel ratio", "houdini"),
+    ("function", "Houdini function", "houdini"),
+)
+FIELDS = tuple(c[0] for c in COLUMNS)
+_ITALIC = QFont()
+_ITALIC.setItalic(True)
+
+_ROOT = QModelIndex()  # the invisible root, as Qt's default parent
+
+
+def column_of(field: str) -> int:
+    """The column index of a field."""
+    return FIELDS.index(field)
+
+
+def _fmt(value: float) -> str:
+    if not math.isfinite(value):
+        return "∞" if value > 0 else ("−∞" if value < 0 else "")
+    return f"{value:.6g}"
+
+
+class KeyTableModel(QAbstractTableModel):
+    """Qt table model over the current curve's state (it keeps no numbers of its own)."""
+
+    refused = Signal(str)
+
+    def __init__(self, model: EditorModel, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.model = model
+        model.currentChanged.connect(self._reset)
+        model.documentReset.connect(self._reset)
+        model.curveChanged.connect(self._curve_changed)
+        model.optionsChanged.connect(self._reset)
+
+    def _reset(self, *args: object) -> None:
+        self.beginResetModel()
+        self.endResetModel()
+
+    def _curve_changed(self, index: int, dirty: object) -> None:
+        if index != self.model.current:
+            return
+        state = self.model.state()
+        if dirty is None or state is None or self.rowCount() != state.n_keys:
+            self._reset()
+            return
+        a, b = dirty  # type: ignore[misc]
+        self.dataChanged.emit(
+            self.index(a, 0), self.index(b, len(COLUMNS) - 1), [Qt.ItemDataRole.DisplayRole]
+        )
+
+    def rowCount(self, parent: QModelIndex | QPersistentModelIndex = _ROOT) -> int:
+        """One row per key."""
+        if parent.isValid():
+            return 0
+        state = self.model.state()
+        return state.n_keys if state is not None else 0
+
+    def columnCount(self, parent: QModelIndex | QPersistentModelIndex = _ROOT) -> int:
+        """The columns of :data:`COLUMNS`."""
+        return 0 if parent.isValid() else len(COLUMNS)
+
+    def headerData(
+        self, section: int, orientation: Qt.Orientation, role: int = Qt.ItemDataRole.DisplayRole
+    ) -> Any:
+        """Column names, coloured by package; row numbers."""
+        if orientation == Qt.Orientation.Horizontal:
+            field, header, package = COLUMNS[section]
+            if role == Qt.ItemDataRole.DisplayRole:
+                return header
+            if role == Qt.ItemDataRole.ForegroundRole and package:
+                return QColor(theme.package_colour(package))
+            if role == Qt.ItemDataRole.ToolTipRole:
+                return _HEADER_TIPS.get(field, header)
+            return None
+        if role == Qt.ItemDataRole.DisplayRole:
+            return str(section)
+        return None
+
+    def flags(self, index: QModelIndex | QPersistentModelIndex) -> Qt.ItemFlag:
+        """Every cell is editable: refused entries say why."""
+        return Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEditable
+
+    def data(
+        self, index: QModelIndex | QPersistentModelIndex, role: int = Qt.ItemDataRole.DisplayRole
+    ) -> Any:
+        """Numbers as the state holds them (six digits shown, full precision when editing)."""
+        state = self.model.state()
+        if state is None or not index.isValid():
+            return None
+        row, field = index.row(), FIELDS[index.column()]
+        if role == Qt.ItemDataRole.DisplayRole:
+            return cell_text(state, row, field)
+        if role == Qt.ItemDataRole.EditRole:
+            value = cell_value(state, row, field)
+            if isinstance(value, float):
+                return "" if math.isnan(value) else repr(value)
+            return value
+        if role == Qt.ItemDataRole.TextAlignmentRole:
+            if field in ("in_type", "out_type", "function"):
+                return int(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter)
+            return int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+        if role == Qt.ItemDataRole.ForegroundRole:
+            if _derived_or_unused(state, row, field):
+                return QColor("#8C8C8C")
+            return None
+        if role == Qt.ItemDataRole.FontRole:
+            return _ITALIC if _derived_or_unused(state, row, field) else None
+        if role == Qt.ItemDataRole.ToolTipRole:
+            return cell_tooltip(state, row, field)
+        return None
+
+    def setData(
+        self,
+        index: QModelIndex | QPersistentModelIndex,
+        value: Any,
+        role: int = Qt.ItemDataRole.EditRole,
+    ) -> bool:
+        """Type a value: the model converts it to both packages, or refuses it with a message."""
+        if role != Qt.ItemDataRole.EditRole or not index.isValid():
+            return False
+        state = self.model.state()
+        if state is None:
+            return False
+        field = FIELDS[index.column()]
+        if str(value).strip() == str(self.data(index, Qt.ItemDataRole.EditRole)).strip():
+            return False
+        try:
+            self.model.set_number(index.row(), field, value)
+        except EditError as error:
+            self.refused.emit(f"Refused: {error}")
+            return False
+        return True
+
+
+_HEADER_TIPS = {
+    "maya_in_angle": "Maya tangent angle in degrees, in (frames, value) space",
+    "maya_out_angle": "Maya tangent angle in degrees, in (frames, value) space",
+    "maya_in_weight": "Maya tangent weight: the handle's length in (frames, value) space",
+    "maya_out_weight": "Maya tangent weight: the handle's length in (frames, value) space",
+    "h_in_slope": "Houdini slope, value per second",
+    "h_out_slope": "Houdini slope, value per second",
+    "h_in_accel": "Houdini accel: the handle's length in (seconds, value) space",
+    "h_out_accel": "Houdini accel: the handle's length in (seconds, value) space",
+    "in_ratio": "Accel ratio: accel / length of the segment before the key, in seconds",
+    "out_ratio": "Accel ratio: accel / length of the segment after the key, in seconds",
+    "function": "Houdini expression of the segment that follows the key",
+}
+
+
+def cell_value(state: CurveState, row: int, field: str) -> float | str:
+    """The value of one cell: a float for numbers (NaN for blank), a string for types."""
+    if field == "frame":
+        return float(state.frames[row])
+    if field == "value":
+        return float(state.source_keys[row].value)
+    if field in ("in_type", "out_type"):
+        return str(getattr(state.maya.keys[row], field))
+    if field == "function":
+        return state.houdini.keys[row].function if row < state.n_keys - 1 else ""
+    if field in ("in_ratio", "out_ratio"):
+        side = "in" if field == "in_ratio" else "out"
+        seglen = segment_seconds(state, row, side)
+        if seglen is None:
+            return math.nan
+        return float(ratio_from_accel(float(getattr(state, f"h_{side}_accel")[row]), seglen))
+    return float(getattr(state, field)[row])
+
+
+def cell_text(state: CurveState, row: int, field: str) -> str:
+    """One cell as the table shows it."""
+    if field in ("in_type", "out_type"):
+        return tangent_type_label(str(getattr(state.maya.keys[row], field)))
+    if field == "function":
+        if row >= state.n_keys - 1:
+            return ""
+        fn = state.h_functions[row]
+        text = function_label(fn, state.houdini.keys[row].function)
+        key = state.houdini.keys[row]
+        if key.in_value is not None and key.in_value != key.value:
+            text += f"  untied {key.in_value:g}→{key.value:g}"
+        return text
+    value = cell_value(state, row, field)
+    assert isinstance(value, float)
+    return "" if math.isnan(value) else _fmt(value)
+
+
+def _derived_or_unused(state: CurveState, row: int, field: str) -> bool:
+    if field in ("maya_in_weight", "maya_out_weight") and not state.maya.weighted:
+        return True
+    if field.startswith("maya_") and field.endswith("angle"):
+        side = "in" if "_in_" in field else "out"
+        return bool(getattr(state, f"maya_{side}_computed")[row]) and state.kind == MAYA
+    return False
+
+
+def cell_tooltip(state: CurveState, row: int, field: str) -> str | None:
+    """Explanations: computed tangents, unused weights, ends without a segment, reconstructed rules."""
+    if field in ("maya_in_weight", "maya_out_weight") and not state.maya.weighted:
+        return "Non-weighted curve: Maya ignores weights; shown is the Hermite span's effective handle (⅓ of the span)"
+    if field in ("in_ratio", "out_ratio"):
+        side = "in" if field == "in_ratio" else "out"
+        if segment_seconds(state, row, side) is None:
+            return f"Key {row} has no segment {'before' if side == 'in' else 'after'} it: no accel ratio"
+    if field in ("in_type", "out_type"):
+        t = str(getattr(state.maya.keys[row], field))
+        if t in ("clamped", "plateau"):
+            return f"{t}: Maya's rule is reconstructed (no public ground truth)"
+        if state.kind == HOUDINI:
+            return "Derived from the Houdini function (edit the function column)"
+    if field.startswith("maya_") and field.endswith("angle"):
+        side = "in" if "_in_" in field else "out"
+        if getattr(state, f"maya_{side}_computed")[row]:
+            return f"Computed by Maya from the {getattr(state.maya.keys[row], side + '_type')} type; typing a number makes it fixed"
+    if field == "function" and row < state.n_keys - 1:
+        fn = state.h_functions[row]
+        if fn is None:
+            return "Expression curveview does not evaluate: the segment is drawn as a gap"
+        if fn in ("ease", "easein", "easeout"):
+            return f"{fn}(): reconstructed, drawn as an approximation"
+    return None
+
+
+class TypeDelegate(QStyledItemDelegate):
+    """A combo box for tangent types (Maya documents) and segment functions (Houdini documents)."""
+
+    def __init__(self, model: EditorModel, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.model = model
+
+    def createEditor(
+        self, parent: QWidget, option: Any, index: QModelIndex | QPersistentModelIndex
+    ) -> QWidget:
+        """A combo for type columns, a line edit elsewhere."""
+        field = FIELDS[index.column()]
+        if field in ("in_type", "out_type", "function"):
+            combo = QComboBox(parent)
+            combo.addItems(
+                [f"{f}()" for f in FUNCTIONS] if field == "function" else list(TANGENT_TYPES)
+            )
+            return combo
+        return super().createEditor(parent, option, index)
+
+    def setEditorData(self, editor: QWidget, index: QModelIndex | QPersistentModelIndex) -> None:
+        """Start from the current value."""
+        if isinstance(editor, QComboBox):
+            editor.setCurrentText(str(index.data(Qt.ItemDataRole.EditRole)))
+            return
+        super().setEditorData(editor, index)
+
+    def setModelData(
+        self, editor: QWidget, model: Any, index: QModelIndex | QPersistentModelIndex
+    ) -> None:
+        """Commit the choice."""
+        if isinstance(editor, QComboBox):
+            model.setData(index, editor.currentText(), Qt.ItemDataRole.EditRole)
+            return
+        super().setModelData(editor, model, index)
+
+
+class KeyTable(QTableView):
+    """The key table view, its selection kept equal to the model's."""
+
+    def __init__(self, model: EditorModel, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.editor_model = model
+        self.table_model = KeyTableModel(model, self)
+        self.setModel(self.table_model)
+        self.setItemDelegate(TypeDelegate(model, self))
+        self.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+        self.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
+        self.setAlternatingRowColors(True)
+        self.verticalHeader().setDefaultSectionSize(22)
+        self.verticalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Fixed)
+        self.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
+        self.horizontalHeader().setDefaultSectionSize(104)
+        for field, width in (
+            ("frame", 70),
+            ("value", 80),
+            ("in_type", 92),
+            ("out_type", 92),
+            ("function", 170),
+        ):
+            self.setColumnWidth(column_of(field), width)
+        self.setEditTriggers(
+            QAbstractItemView.EditTrigger.DoubleClicked
+            | QAbstractItemView.EditTrigger.EditKeyPressed
+            | QAbstractItemView.EditTrigger.AnyKeyPressed
+        )
+        self._syncing = False
+        self.selectionModel().selectionChanged.connect(self._table_selection_changed)
+        model.selectionChanged.connect(self._model_selection_changed)
+        self.table_model.modelReset.connect(self._model_selection_changed)
+
+    def _table_selection_changed(self, *args: object) -> None:
+        if self._syncing:
+            return
+        rows = {i.row() for i in self.selectionModel().selectedRows()}
+        self._syncing = True
+        try:
+            self.editor_model.set_selection(rows)
+        finally:
+            self._syncing = False
+
+    def _model_selection_changed(self, *args: object) -> None:
+        if self._syncing:
+            return
+        rows = sorted(self.editor_model.selection)
+        selection = QItemSelection()
+        last = self.table_model.columnCount() - 1
+        start = prev = None
+        for r in [*rows, None]:
+            if start is not None and (r is None or r != prev + 1):  # type: ignore[operator]
+                selection.select(
+                    self.table_model.index(start, 0), self.table_model.index(prev, last)
+                )  # type: ignore[arg-type]
+                start = None
+            if r is not None and start is None:
+                start = r
+            prev = r
+        self._syncing = True
+        try:
+            self.selectionModel().select(
+                selection, QItemSelectionModel.SelectionFlag.ClearAndSelect
+            )
+            if rows:
+                self.scrollTo(self.table_model.index(rows[0], 0))
+        finally:
+            self._syncing = False
