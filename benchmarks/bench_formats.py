@@ -16,7 +16,9 @@ The scene is generated in a temporary folder, as Maya writes scenes:
 Each run loads the file in a fresh Python process, so the peak memory
 (``ru_maxrss``, minus the process's size before loading) belongs to that run only.
 The script prints the median MB/s of the runs and the peak memory as a multiple of
-the file size.  Targets: 50 MB/s and less than 5x the file size.
+the file size, for ``curveview.load`` (the target: 50 MB/s and less than 5x the
+file size) and for the parser alone (``maya_ascii.read_arrays``: the file-wide key
+arrays, without the ``MayaKey`` objects), which shows how the time divides.
 """
 
 from __future__ import annotations
@@ -34,19 +36,18 @@ import numpy as np
 _CHILD = r"""
 import json, resource, sys, time
 import curveview
-from curveview.formats import load
+from curveview.formats import load, maya_ascii
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 start = time.perf_counter()
-document = load(sys.argv[1])
+if sys.argv[2] == "load":
+    document = load(sys.argv[1])
+    curves, keys = len(document.curves), sum(len(c.keys) for c in document.curves)
+else:  # the parser alone: file-wide key arrays, no MayaKey objects
+    arrays, document = maya_ascii.read_arrays(sys.argv[1])
+    curves, keys = len(arrays.names), len(arrays.frames)
 seconds = time.perf_counter() - start
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-print(json.dumps({
-    "seconds": seconds,
-    "curves": len(document.curves),
-    "keys": sum(len(c.keys) for c in document.curves),
-    "peak_kib": peak - before,
-    "warnings": len(document.warnings),
-}))
+print(json.dumps({"seconds": seconds, "curves": curves, "keys": keys, "peak_kib": peak - before}))
 """
 
 
@@ -111,12 +112,23 @@ def write_scene(path: Path, megabytes: float = 100.0, curves: int = 20_000, seed
     return total_keys
 
 
-def run_once(path: Path) -> dict[str, float]:
-    """Load ``path`` in a fresh process; its time, counts and peak memory."""
+def run_once(path: Path, mode: str = "load") -> dict[str, float]:
+    """Load ``path`` in a fresh process (``mode`` "load" or "arrays"); its time, counts and peak memory."""
     result = subprocess.run(
-        [sys.executable, "-c", _CHILD, str(path)], check=True, capture_output=True, text=True
+        [sys.executable, "-c", _CHILD, str(path), mode], check=True, capture_output=True, text=True
     )
     return json.loads(result.stdout.strip().splitlines()[-1])  # type: ignore[no-any-return]
+
+
+def _report(label: str, runs: list[dict[str, float]], size: int) -> tuple[float, float]:
+    for i, run in enumerate(runs, 1):
+        print(
+            f"{label} run {i}: {run['seconds']:.2f} s, {size / 1e6 / run['seconds']:.1f} MB/s, "
+            f"peak +{run['peak_kib'] / 1024:.0f} MiB"
+        )
+    seconds = statistics.median(r["seconds"] for r in runs)
+    peak = statistics.median(r["peak_kib"] for r in runs) * 1024
+    return size / 1e6 / seconds, peak / size
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -134,20 +146,20 @@ def main(argv: list[str] | None = None) -> int:
             f"scene: {size / 1e6:.1f} MB, {args.curves} animCurves, {keys} keys ({size / keys:.1f} bytes a key)"
         )
         runs = [run_once(path) for _ in range(args.runs)]
-    for i, run in enumerate(runs, 1):
-        print(
-            f"run {i}: {run['seconds']:.2f} s, {size / 1e6 / run['seconds']:.1f} MB/s, "
-            f"peak +{run['peak_kib'] / 1024:.0f} MiB, {run['curves']} curves, {run['keys']} keys"
-        )
+        parser_runs = [run_once(path, "arrays") for _ in range(args.runs)]
+    for run in runs + parser_runs:
         if run["curves"] != args.curves or run["keys"] != keys:
             print("error: the loaded document does not have the generated curves and keys")
             return 1
-    seconds = statistics.median(r["seconds"] for r in runs)
-    peak = statistics.median(r["peak_kib"] for r in runs) * 1024
-    speed = size / 1e6 / seconds
-    ratio = peak / size
+    speed, ratio = _report("curveview.load", runs, size)
+    parse_speed, parse_ratio = _report("maya_ascii.read_arrays", parser_runs, size)
     print(
-        f"median: {speed:.1f} MB/s (target >= 50), peak memory {ratio:.2f}x the file size (target < 5)"
+        f"curveview.load: median {speed:.1f} MB/s (target >= 50), "
+        f"peak memory {ratio:.2f}x the file size (target < 5)"
+    )
+    print(
+        f"parser alone (read_arrays, no MayaKey objects): median {parse_speed:.1f} MB/s, "
+        f"peak memory {parse_ratio:.2f}x the file size"
     )
     return 0
 

@@ -923,7 +923,9 @@ def write(document: Document, path: Path) -> None:
         input_kind = (
             curve.metadata.get("input", "time") if isinstance(curve.metadata, dict) else "time"
         )
-        if input_kind not in _OUTPUT_KINDS:
+        if input_kind == "driver":  # a driven key read from .ma: its input is a driver value
+            input_kind = "unitless"
+        elif input_kind not in _OUTPUT_KINDS:
             input_kind = "time"
         lines.append(f"anim {' '.join(plug)};")
         lines.append("animData {")

@@ -347,8 +347,8 @@ class KeyArrays:
 
     frames: FloatArray
     values: FloatArray
-    in_types: IntArray
-    out_types: IntArray
+    in_types: NDArray[np.integer[Any]]
+    out_types: NDArray[np.integer[Any]]
     in_angles: FloatArray
     out_angles: FloatArray
     in_weights: FloatArray
@@ -542,7 +542,7 @@ class _Piece:
     end: int
     stmt: int
     component: int | None = None  # .ktv[i].kt (0) or .kv (1); None for both
-    offset: int = 0  # into the file's number array, once converted
+    base: int = 0  # index of the curve's first key in the file-wide arrays
 
     @property
     def numbers(self) -> int:
@@ -935,14 +935,13 @@ class _Reader:
 
     # -- numbers -------------------------------------------------------------------
 
-    def _convert_numbers(self, pieces: list[_Piece]) -> FloatArray:
-        """All numbers of ``pieces``, in order, as one array; sets each piece's offset."""
+    def _scatter_numbers(self, pieces: list[_Piece], arrays: dict[str, FloatArray]) -> None:
+        """Convert the number text of ``pieces`` in batches and put each number in its key's slot.
+
+        One :func:`numpy.fromstring` call per ~8 MB of text; pieces are applied in
+        file order, so a later ``setAttr`` of an index wins.
+        """
         data = self.src.data
-        total = 0
-        for piece in pieces:
-            piece.offset = total
-            total += piece.numbers
-        out = np.empty(total, dtype=np.float64)
         i = 0
         while i < len(pieces):
             j, size = i, 0
@@ -950,8 +949,7 @@ class _Reader:
                 size += pieces[j].end - pieces[j].start
                 j += 1
             batch = pieces[i:j]
-            first = batch[0].offset
-            expected = batch[-1].offset + batch[-1].numbers - first
+            expected = sum(p.numbers for p in batch)
             text = b" ".join([data[p.start : p.end] for p in batch])
             numbers = None
             if text.strip():  # numpy reads white space alone as [-1.0]
@@ -959,19 +957,31 @@ class _Reader:
                     numbers = np.fromstring(text, dtype=np.float64, sep=" ")
                 except ValueError:
                     numbers = None
+            del text
             if numbers is None or len(numbers) != expected:
                 self._locate_number_error(batch)
                 raise self.src.error(batch[0].stmt, "setAttr: expected numbers in the key arrays")
-            out[first : first + expected] = numbers
+            bad = np.flatnonzero(~np.isfinite(numbers))
+            if len(bad):
+                ends = np.cumsum([p.numbers for p in batch])
+                k = int(np.searchsorted(ends, bad[0], side="right"))
+                start = int(ends[k - 1]) if k else 0
+                self._number_error(
+                    batch[k], int(bad[0]) - start, "a finite number (NaN and infinity are not keys)"
+                )
+            at = 0
+            for piece in batch:
+                chunk = numbers[at : at + piece.numbers]
+                at += piece.numbers
+                lo, hi = piece.base + piece.lo, piece.base + piece.hi + 1
+                if piece.attr != "ktv":
+                    arrays[piece.attr][lo:hi] = chunk
+                elif piece.component is None:
+                    arrays["kt"][lo:hi] = chunk[0::2]
+                    arrays["kv"][lo:hi] = chunk[1::2]
+                else:
+                    arrays["kt" if piece.component == 0 else "kv"][lo:hi] = chunk
             i = j
-        bad = np.flatnonzero(~np.isfinite(out))
-        if len(bad):
-            offsets = np.array([p.offset for p in pieces])
-            piece = pieces[int(np.searchsorted(offsets, bad[0], side="right")) - 1]
-            self._number_error(
-                piece, int(bad[0]) - piece.offset, "a finite number (NaN and infinity are not keys)"
-            )
-        return out
 
     def _locate_number_error(self, batch: list[_Piece]) -> None:
         data = self.src.data
@@ -1003,38 +1013,32 @@ class _Reader:
         counts = np.array([self._key_count(node) for node in nodes], dtype=np.int64)
         offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
         total = int(offsets[-1])
-        pieces = [
-            p for node in nodes for name in _NUMERIC_ARRAYS for p in node.pieces.get(name, ())
-        ]
-        numbers = self._convert_numbers(pieces)
-        for piece in pieces:
-            if piece.attr in ("kit", "kot"):
-                chunk = numbers[piece.offset : piece.offset + piece.numbers]
-                bad = np.flatnonzero(chunk != np.floor(chunk))
-                if len(bad):
-                    self._number_error(piece, int(bad[0]), "an integer tangent type code")
-
-        arrays = {name: np.full(total, np.nan) for name in ("kt", "kv", *_NUMERIC_ARRAYS[1:])}
+        pieces = []
         for node, base in zip(nodes, offsets.tolist(), strict=False):
-            for name, node_pieces in node.pieces.items():
-                for piece in node_pieces:
-                    chunk = numbers[piece.offset : piece.offset + piece.numbers]
-                    lo, hi = base + piece.lo, base + piece.hi + 1
-                    if name != "ktv":
-                        arrays[name][lo:hi] = chunk
-                    elif piece.component is None:
-                        arrays["kt"][lo:hi] = chunk[0::2]
-                        arrays["kv"][lo:hi] = chunk[1::2]
-                    else:
-                        arrays["kt" if piece.component == 0 else "kv"][lo:hi] = chunk
-        del numbers
+            for name in _NUMERIC_ARRAYS:
+                for piece in node.pieces.get(name, ()):
+                    piece.base = base
+                    pieces.append(piece)
+        arrays = {name: np.full(total, np.nan) for name in ("kt", "kv", *_NUMERIC_ARRAYS[1:])}
+        self._scatter_numbers(pieces, arrays)
         times, values = arrays["kt"], arrays["kv"]
-        node_of_key = np.repeat(np.arange(len(nodes)), counts)
+        node_of_key = np.repeat(np.arange(len(nodes), dtype=np.int32), counts)
 
         def where(k: int) -> tuple[_Node, int]:
             i = int(node_of_key[k])
             return nodes[i], k - int(offsets[i])
 
+        for attr in ("kit", "kot"):
+            codes = arrays[attr]
+            fractional = np.flatnonzero(
+                codes != np.floor(codes)
+            )  # NaN (no code) compares unequal too
+            fractional = fractional[~np.isnan(codes[fractional])]
+            if len(fractional):
+                node, key = where(int(fractional[0]))
+                found = self._piece_for(node, attr, key)
+                assert found is not None
+                self._number_error(found, key - found.lo, "an integer tangent type code")
         missing = np.flatnonzero(np.isnan(times) | np.isnan(values))
         if len(missing):
             node, key = where(int(missing[0]))
@@ -1056,9 +1060,8 @@ class _Reader:
                 )
 
         settings = [self._settings(node) for node in nodes]
-        key_defaults = np.repeat(
-            np.array([s["default_code"] for s in settings], dtype=np.int64), counts
-        )
+        tan_codes = np.clip([s["default_code"] for s in settings], -1, np.iinfo(np.int32).max)
+        key_defaults = np.repeat(tan_codes.astype(np.int32), counts)
         weighted = np.array([s["weighted"] for s in settings], dtype=bool)
         in_types, in_odd, in_odd_codes = _types(arrays["kit"], key_defaults)
         out_types, out_odd, out_odd_codes = _types(arrays["kot"], key_defaults)
@@ -1071,13 +1074,13 @@ class _Reader:
 
         # Tangent vectors -> angles and weights (SEMANTICS §1).
         is_time = np.array([ANIM_CURVE_TYPES[n.node_type][0] == "time" for n in nodes], dtype=bool)
-        x_scale = np.repeat(np.where(is_time, self.units.fps, 1.0), counts)
-        y_scale = np.repeat(np.array([self._y_scale(n.node_type) for n in nodes]), counts)
+        x_scale = _per_key(np.where(is_time, self.units.fps, 1.0), counts)
+        y_scale = _per_key(np.array([self._y_scale(n.node_type) for n in nodes]), counts)
         key_weighted = np.repeat(weighted, counts)
         angles, weights, stored = {}, {}, {}
         partial: dict[int, list[str]] = {}
         for side, x_attr, y_attr in (("in", "kix", "kiy"), ("out", "kox", "koy")):
-            x, y = arrays[x_attr], arrays[y_attr]
+            x, y = arrays.pop(x_attr), arrays.pop(y_attr)
             has_x, has_y = ~np.isnan(x), ~np.isnan(y)
             for k in np.flatnonzero(has_x != has_y)[:100].tolist():
                 node, key = where(k)
@@ -1103,9 +1106,14 @@ class _Reader:
                 raise src.error(
                     node.stmt, f"animCurve {node.name!r}: key {key}: the {side} tangent is too long"
                 )
-            angles[side] = np.where(has, np.degrees(np.arctan2(fy, fx)), np.nan)
-            weights[side] = np.where(has & key_weighted, weight, np.nan)
-            stored[side] = has
+            del x, y
+            angle = np.arctan2(fy, fx, out=fy)
+            del fx
+            np.degrees(angle, out=angle)
+            angle[~has] = np.nan
+            weight[~(has & key_weighted)] = np.nan
+            angles[side], weights[side], stored[side] = angle, weight, has
+            del angle, weight
         fixed = tangent_type_index("fixed")
         fixed_missing = ((in_types == fixed) & ~stored["in"]) | (
             (out_types == fixed) & ~stored["out"]
@@ -1229,7 +1237,8 @@ class _Reader:
 
     @staticmethod
     def _piece_for(node: _Node, name: str, key: int) -> _Piece | None:
-        for piece in node.pieces.get(name, ()):
+        """The last piece that sets ``key`` of ``.name`` (later setAttrs win)."""
+        for piece in reversed(node.pieces.get(name, ())):
             if piece.lo <= key <= piece.hi:
                 return piece
         return None
@@ -1298,8 +1307,15 @@ class _Reader:
         }
 
 
-def _build_code_table() -> IntArray:
-    table = np.full(64, -1, dtype=np.int64)
+def _per_key(per_curve: FloatArray, counts: IntArray) -> FloatArray | float:
+    """A per-curve number repeated for each key, or one number when every curve has the same."""
+    if len(per_curve) and np.all(per_curve == per_curve[0]):
+        return float(per_curve[0])
+    return np.repeat(per_curve, counts)
+
+
+def _build_code_table() -> NDArray[np.int8]:
+    table = np.full(64, -1, dtype=np.int8)
     for code, word in TANGENT_CODES.items():
         table[code] = tangent_type_index(SUBSTITUTE_TYPES.get(word, word))
     return table
@@ -1309,26 +1325,29 @@ _CODE_TABLE = _build_code_table()
 _CORE_CODES = np.array([c for c, w in TANGENT_CODES.items() if w in TANGENT_TYPES], dtype=np.int64)
 
 
-def _types(codes: FloatArray, defaults: IntArray) -> tuple[IntArray, IntArray, IntArray]:
+def _types(
+    codes: FloatArray, defaults: NDArray[np.int32]
+) -> tuple[NDArray[np.int8], IntArray, NDArray[np.int32]]:
     """Core type index per key, and the keys whose code is not a core type (with that code).
 
     ``codes`` is NaN where a key has no ``.kit``/``.kot`` entry; ``defaults`` is
     the curve's ``.tan`` code per key (-1 when the curve has none).
     """
-    given = np.where(np.isnan(codes), -1, codes).astype(np.int64)
+    limit = np.iinfo(np.int32).max
+    given = np.where(np.isnan(codes), -1.0, np.clip(codes, -1.0, limit)).astype(np.int32)
     recorded = np.where(given < 0, defaults, given)
+    del given
     # Code 4 (meaning unknown) is read as the curve's default tangent type.
     code = np.where(recorded == DEFAULT_TANGENT_CODE, defaults, recorded)
     in_table = (code >= 0) & (code < len(_CODE_TABLE))
-    core = np.where(in_table, _CODE_TABLE[np.clip(code, 0, len(_CODE_TABLE) - 1)], -1)
+    core = _CODE_TABLE[np.clip(code, 0, len(_CODE_TABLE) - 1)]
+    core[~in_table] = -1
     no_type = (code < 0) | (code == DEFAULT_TANGENT_CODE)
-    index = np.where(
-        no_type,
-        tangent_type_index(FALLBACK_DEFAULT_TYPE),
-        np.where(core < 0, tangent_type_index(UNKNOWN_TYPE_SUBSTITUTE), core),
-    )
+    del code, in_table
+    core[core < 0] = tangent_type_index(UNKNOWN_TYPE_SUBSTITUTE)
+    core[no_type] = tangent_type_index(FALLBACK_DEFAULT_TYPE)
     odd = np.flatnonzero((recorded >= 0) & ~np.isin(recorded, _CORE_CODES))
-    return index, odd, recorded[odd]
+    return core, odd, recorded[odd]
 
 
 def _describe_codes(odd_codes: dict[str, dict[int, int]]) -> str:
