@@ -60,8 +60,12 @@ HOUDINI = "houdini"
 #: Infinity modes whose values depend on the whole curve (time is folded).
 _FOLDING_MAYA = frozenset({"cycle", "cycle_relative", "oscillate"})
 _FOLDING_HOUDINI = frozenset({"cycle", "cycleoffset", "oscillate"})
-#: Curves up to this many keys get their comparison from one call of bridge.compare.
-FULL_COMPARE_KEYS = 120
+#: Curves up to this many keys get their comparison from one call of bridge.compare
+#: (longer ones are compared in windows, which bounds the memory of the 16-per-frame grid).
+FULL_COMPARE_KEYS = 5000
+#: After a local edit of a curve with more keys than this, only the segments the edit
+#: reaches are compared again (spliced into the previous report).
+SPLICE_MIN_KEYS = 400
 #: Keys per window when a long curve's comparison is computed in windows.
 COMPARE_WINDOW_KEYS = 96
 #: Frames either side of a key where the window samples a jump (step, stepnext, untied).
@@ -528,7 +532,7 @@ class CurveState:
             base is not None
             and base[0]._report is not None
             and base[0].n_keys == n
-            and n > FULL_COMPARE_KEYS
+            and n > SPLICE_MIN_KEYS
         ):
             old, a, b = base
             if b - a <= COMPARE_WINDOW_KEYS:

@@ -1,0 +1,329 @@
+"""The window's model and commands: every edit converts through the core and undoes exactly.
+
+Expected numbers come from the core's formulas (``curveview.maya_to_houdini``,
+``houdini_to_maya``, ``accel_from_ratio``), never from the model itself.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+pytest.importorskip("PySide6.QtWidgets")
+
+import curveview as cv
+from curveview.demo import demo_curves, demo_document
+from curveview.document import Document
+from curveview.gui.model import EditError, EditorModel
+from curveview.gui.state import HOUDINI, MAYA
+from curveview.houdini import HoudiniChannel, HoudiniKey
+
+NUMBERS = (
+    "frames",
+    "maya_values",
+    "maya_in_angle",
+    "maya_in_weight",
+    "maya_out_angle",
+    "maya_out_weight",
+    "h_values",
+    "h_in_values",
+    "h_in_slope",
+    "h_out_slope",
+    "h_in_accel",
+    "h_out_accel",
+)
+
+
+@pytest.fixture()
+def model(qapp) -> EditorModel:  # type: ignore[no-untyped-def]
+    """An editor model on the demo document (weighted curve current)."""
+    m = EditorModel()
+    m.set_document(demo_document())
+    return m
+
+
+def snapshot(model: EditorModel) -> dict[str, np.ndarray]:
+    state = model.state()
+    assert state is not None
+    return {name: getattr(state, name).copy() for name in NUMBERS}
+
+
+def assert_exactly(before: dict[str, np.ndarray], after: dict[str, np.ndarray]) -> None:
+    for name in NUMBERS:
+        np.testing.assert_array_equal(before[name], after[name], err_msg=name)
+
+
+def test_maya_handle_converts_and_undoes_exactly(model: EditorModel) -> None:
+    """Setting a Maya out-handle gives Houdini exactly maya_to_houdini of the new angle and weight."""
+    before = snapshot(model)
+    assert model.set_handle(MAYA, 0, "out", 4.0, 2.0)
+    state = model.state()
+    angle, weight = state.maya_out_angle[0], state.maya_out_weight[0]
+    assert angle == pytest.approx(math.degrees(math.atan2(2.0, 4.0)), abs=1e-12)
+    assert weight == pytest.approx(math.hypot(4.0, 2.0), abs=1e-12)
+    slope, accel = cv.maya_to_houdini(angle, weight, 24.0)
+    assert state.h_out_slope[0] == pytest.approx(slope, abs=1e-9)
+    assert state.h_out_accel[0] == pytest.approx(accel, abs=1e-9)
+    assert state.maya.keys[0].out_type == "fixed"
+    assert model.is_dirty
+    model.undo_stack.undo()
+    assert_exactly(before, snapshot(model))
+    assert not model.is_dirty
+    model.undo_stack.redo()
+    assert model.state().maya_out_angle[0] == angle
+
+
+def test_houdini_handle_converts_back(model: EditorModel) -> None:
+    """Setting a Houdini handle on a Maya document stores houdini_to_maya of the new slope and accel."""
+    before = snapshot(model)
+    # An offset of 3 frames and 1.5 in value: slope 1.5 / (3/24) per second, accel the handle length.
+    assert model.set_handle(HOUDINI, 1, "out", 3.0, 1.5)
+    state = model.state()
+    seconds = 3.0 / 24.0
+    assert state.h_out_slope[1] == pytest.approx(1.5 / seconds, rel=1e-12)
+    assert state.h_out_accel[1] == pytest.approx(math.hypot(seconds, 1.5), rel=1e-12)
+    angle, weight = cv.houdini_to_maya(state.h_out_slope[1], state.h_out_accel[1], 24.0)
+    assert state.maya_out_angle[1] == pytest.approx(angle, abs=1e-9)
+    assert state.maya_out_weight[1] == pytest.approx(weight, abs=1e-9)
+    model.undo_stack.undo()
+    assert_exactly(before, snapshot(model))
+
+
+def test_in_handle_points_back_in_time(model: EditorModel) -> None:
+    """An in-handle offset to the left and below gives a positive angle (Maya measures towards +time)."""
+    assert model.set_handle(MAYA, 1, "in", -2.0, -1.0)
+    state = model.state()
+    assert state.maya_in_angle[1] == pytest.approx(math.degrees(math.atan2(1.0, 2.0)), abs=1e-12)
+    assert state.maya_in_weight[1] == pytest.approx(math.hypot(2.0, 1.0), abs=1e-12)
+
+
+def test_a_drag_is_one_undo_step(model: EditorModel) -> None:
+    """Many moves of one drag merge into one command, and undo restores the start exactly."""
+    before = snapshot(model)
+    model.begin_drag()
+    for k in range(6):
+        model.set_handle(MAYA, 0, "out", 4.0 + k, 1.0 + 0.5 * k)
+    model.end_drag()
+    assert model.undo_stack.count() == 1
+    model.set_handle(MAYA, 0, "out", 1.0, 1.0)  # a new edit after the drag is its own step
+    assert model.undo_stack.count() == 2
+    model.undo_stack.undo()
+    model.undo_stack.undo()
+    assert_exactly(before, snapshot(model))
+
+
+def test_typed_weight_updates_houdini(model: EditorModel) -> None:
+    """Typing a Maya weight: the Houdini slope and accel follow maya_to_houdini."""
+    model.set_number(0, "maya_out_weight", "7.25")
+    state = model.state()
+    assert state.maya_out_weight[0] == 7.25
+    assert state.maya_out_angle[0] == pytest.approx(35.0, abs=1e-12)  # the angle is kept
+    slope, accel = cv.maya_to_houdini(35.0, 7.25, 24.0)
+    assert state.h_out_slope[0] == pytest.approx(slope, abs=1e-9)
+    assert state.h_out_accel[0] == pytest.approx(accel, abs=1e-9)
+
+
+def test_typed_houdini_numbers_update_maya(model: EditorModel) -> None:
+    """Typing a Houdini slope or accel: the Maya angle and weight follow houdini_to_maya."""
+    model.set_number(1, "h_out_slope", "-12.5")
+    model.set_number(1, "h_out_accel", "0.4")
+    state = model.state()
+    angle, weight = cv.houdini_to_maya(-12.5, 0.4, 24.0)
+    assert state.maya_out_angle[1] == pytest.approx(angle, abs=1e-9)
+    assert state.maya_out_weight[1] == pytest.approx(weight, abs=1e-9)
+    assert state.h_out_slope[1] == pytest.approx(-12.5, rel=1e-12)
+    assert state.h_out_accel[1] == pytest.approx(0.4, rel=1e-12)
+
+
+def test_typed_accel_ratio(model: EditorModel) -> None:
+    """An accel ratio is the accel over the segment's length in seconds."""
+    model.set_number(0, "out_ratio", "0.25")
+    seglen = (13 - 1) / 24.0
+    assert model.state().h_out_accel[0] == pytest.approx(
+        cv.accel_from_ratio(0.25, seglen), rel=1e-12
+    )
+
+
+@pytest.mark.parametrize(
+    ("row", "field", "text", "why"),
+    [
+        (0, "maya_out_weight", "-1", "negative"),
+        (0, "maya_out_weight", "abc", "not a number"),
+        (0, "maya_out_weight", "nan", "finite"),
+        (0, "h_out_accel", "-0.5", "negative"),
+        (0, "maya_out_angle", "95", "outside"),
+        (0, "in_ratio", "0.3", "no segment before"),
+        (7, "out_ratio", "0.3", "no segment after"),
+        (1, "frame", "30", "between"),
+        (1, "value", "", "not a number"),
+        (0, "in_type", "wobbly", "unknown tangent type"),
+        (0, "function", "bezier()", "derived"),
+    ],
+)
+def test_invalid_entries_are_refused(
+    model: EditorModel, row: int, field: str, text: str, why: str
+) -> None:
+    """Invalid entries raise EditError with the reason, and nothing changes."""
+    state = model.state()
+    with pytest.raises(EditError, match=why):
+        model.set_number(row, field, text)
+    assert model.state() is state
+    assert model.undo_stack.count() == 0
+
+
+def test_weights_of_a_non_weighted_curve_are_refused(model: EditorModel) -> None:
+    """Maya ignores weights on non-weighted curves: typing one is refused, and so is an accel."""
+    model.set_current(1)
+    assert not model.state().maya.weighted
+    with pytest.raises(EditError, match="not weighted"):
+        model.set_number(1, "maya_out_weight", "2")
+    with pytest.raises(EditError, match="not weighted"):
+        model.set_number(1, "h_out_accel", "0.2")
+    model.set_number(1, "maya_out_angle", "10")  # the direction is typeable
+    state = model.state()
+    assert state.h_out_slope[1] == pytest.approx(24.0 * math.tan(math.radians(10.0)), rel=1e-12)
+
+
+def test_fps_change_reconverts(model: EditorModel) -> None:
+    """A new frame rate: Maya's angles and weights stay, Houdini's slopes follow the new rate."""
+    before = snapshot(model)
+    assert model.set_fps(30.0)
+    after = model.state()
+    for name in ("maya_in_angle", "maya_out_angle", "maya_in_weight", "maya_out_weight"):
+        np.testing.assert_allclose(
+            getattr(after, name), before[name], rtol=1e-12, atol=1e-12, err_msg=name
+        )
+    slope, accel = cv.maya_to_houdini(after.maya_out_angle, after.maya_out_weight, 30.0)
+    np.testing.assert_allclose(after.h_out_slope, slope, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(after.h_out_accel, accel, rtol=1e-9, atol=1e-9)
+    assert not np.allclose(after.h_out_slope, before["h_out_slope"])
+    assert model.document.fps == 30.0
+    assert all(c.fps == 30.0 for c in model.sources)
+    model.undo_stack.undo()
+    assert_exactly(before, snapshot(model))
+    assert model.document.fps == 24.0
+
+
+def test_fps_change_on_a_houdini_channel_keeps_maya_angles(qapp) -> None:  # type: ignore[no-untyped-def]
+    """On a Houdini document the frame rate rescales slopes and accels so Maya's numbers stay."""
+    channel = cv.to_houdini(demo_curves()[0])
+    m = EditorModel()
+    m.set_document(Document(curves=[channel], fps=24.0))
+    before = snapshot(m)
+    m.set_fps(25.0)
+    after = m.state()
+    assert after.kind == HOUDINI
+    for name in ("maya_out_angle", "maya_out_weight", "maya_in_angle", "maya_in_weight"):
+        np.testing.assert_allclose(
+            getattr(after, name), before[name], rtol=1e-9, atol=1e-9, err_msg=name
+        )
+    assert after.h_out_slope[0] == pytest.approx(before["h_out_slope"][0] * 25.0 / 24.0, rel=1e-12)
+
+
+def test_tangent_types(model: EditorModel) -> None:
+    """Setting a computed type clears the numbers; fixed keeps the resolved ones."""
+    before = snapshot(model)
+    assert model.set_tangent_type([6], "both", "fixed")
+    state = model.state()
+    key = state.maya.keys[6]
+    assert (key.in_type, key.out_type) == ("fixed", "fixed")
+    assert key.out_angle == pytest.approx(before["maya_out_angle"][6], abs=1e-12)
+    assert model.set_tangent_type([0], "out", "flat")
+    assert model.state().maya_out_angle[0] == 0.0
+    assert model.state().maya.keys[0].out_angle is None
+    model.undo_stack.undo()
+    model.undo_stack.undo()
+    assert_exactly(before, snapshot(model))
+
+
+def test_insert_and_delete_keys(model: EditorModel) -> None:
+    """A key inserted on the curve sits on it; deleting keeps at least one key."""
+    value = float(model.state().maya.evaluate(7.0))
+    index = model.insert_key(7.0)
+    assert index == 1
+    state = model.state()
+    assert state.n_keys == 9
+    assert state.frames[1] == 7.0
+    assert state.maya_values[1] == pytest.approx(value, abs=1e-12)
+    assert model.selection == frozenset({1})
+    assert model.insert_key(7.0) is None  # a key is already there
+    assert model.delete_keys()
+    assert model.state().n_keys == 8
+    assert not model.delete_keys(range(8))
+    model.undo_stack.undo()
+    model.undo_stack.undo()
+    assert model.state().n_keys == 8
+
+
+def test_weighted_and_infinity(model: EditorModel) -> None:
+    """The weighted toggle and infinity menus change the source and the derived channel."""
+    model.set_current(1)
+    assert model.set_weighted(True)
+    assert model.state().maya.weighted
+    assert model.set_infinity("post", "cycle_relative")
+    assert model.state().houdini.after == "cycleoffset"
+    assert model.set_infinity("pre", "linear")
+    assert model.state().houdini.before == "slope"
+    assert not model.set_infinity("pre", "bounce")
+
+
+def test_non_weighted_rule(model: EditorModel) -> None:
+    """The seed's literal rule on a non-weighted curve gives accels from weight 1, and a reason."""
+    model.set_current(1)
+    exact = model.state()
+    assert exact.report.max_abs_error < 1e-9
+    model.set_non_weighted("seed")
+    seed = model.state()
+    _, accel = cv.maya_to_houdini(seed.maya_out_angle, np.ones(seed.n_keys), 24.0)
+    np.testing.assert_allclose(seed.h_out_accel, accel, rtol=1e-12)
+    assert seed.report.max_abs_error > 1e-3
+    assert any(r.code == "non_weighted" for r in seed.report.reasons)
+    model.set_non_weighted("default_accel")
+    assert model.state().report.max_abs_error < 1e-9
+
+
+def test_houdini_document_edits(qapp) -> None:  # type: ignore[no-untyped-def]
+    """On a Houdini document the channel is the source; Maya numbers typed are converted to it."""
+    keys = [
+        HoudiniKey(1, 0.0, 0.0, 12.0, 0.2, 0.2),
+        HoudiniKey(13, 5.0, -6.0, 0.0, 0.3, None),
+        HoudiniKey(25, 1.0),
+    ]
+    m = EditorModel()
+    m.set_document(Document(curves=[HoudiniChannel(keys, name="h")], fps=24.0))
+    m.set_number(0, "maya_out_angle", "30")
+    state = m.state()
+    assert state.kind == HOUDINI
+    slope, accel = cv.maya_to_houdini(30.0, state.maya_out_weight[0], 24.0)
+    assert state.houdini.keys[0].out_slope == pytest.approx(slope, rel=1e-9)
+    assert state.houdini.keys[0].out_accel == pytest.approx(accel, rel=1e-9)
+    with pytest.raises(EditError, match="derived"):
+        m.set_number(0, "in_type", "auto")
+    m.set_number(0, "function", "linear()")
+    assert m.state().houdini.keys[0].function == "linear()"
+    assert m.state().maya.keys[0].out_type == "linear"
+    m.set_number(1, "value", "2.5")
+    assert m.state().houdini.keys[1].value == 2.5
+
+
+def test_undo_switches_to_the_edited_curve(model: EditorModel) -> None:
+    """Undoing an edit of another curve shows that curve."""
+    model.set_number(0, "value", "1.5")
+    model.set_current(1)
+    model.undo_stack.undo()
+    assert model.current == 0
+    assert model.state().maya_values[0] == 0.0
+
+
+def test_edit_keys_refuses_bad_keys(model: EditorModel) -> None:
+    """A key out of time order is refused with a message; nothing changes."""
+    messages: list[str] = []
+    model.message.connect(messages.append)
+    state = model.state()
+    bad = replace(state.maya.keys[2], frame=40.0)
+    assert not model.edit_keys({2: bad}, "bad")
+    assert model.state() is state
+    assert messages and "order" in messages[-1]

@@ -1,0 +1,449 @@
+"""The window, driven as a user would: real mouse events on the plots, typing in the table.
+
+Positions are computed from the model's numbers with SEMANTICS §1's
+definitions (a Maya handle is ``(W cos θ, W sin θ)`` from its key in
+(frames, value); a Houdini one is ``A (1, S) / sqrt(1 + S²)`` in (seconds,
+value)), mapped to pixels with ``view.mapFromScene(vb.mapViewToScene(...))``,
+and sent as QMouseEvents to the plot's viewport.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("PySide6.QtWidgets")
+
+from guihelpers import click, data_to_viewport, drag
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtGui import QImage
+from PySide6.QtWidgets import QApplication
+
+import curveview as cv
+from curveview.gui import plots as gplots
+from curveview.gui.app import run
+from curveview.gui.table import column_of
+from curveview.gui.window import MainWindow
+from curveview.maya import MayaCurve, MayaKey
+
+
+def maya_out_handle(window: MainWindow, i: int) -> tuple[float, float]:
+    state = window.model.state()
+    theta = math.radians(state.maya_out_angle[i])
+    w = state.maya_out_weight[i]
+    return state.frames[i] + w * math.cos(theta), state.maya_values[i] + w * math.sin(theta)
+
+
+def houdini_out_handle(window: MainWindow, i: int) -> tuple[float, float]:
+    state = window.model.state()
+    s, a = state.h_out_slope[i], state.h_out_accel[i]
+    seconds = a / math.sqrt(1 + s * s)
+    return state.frames[i] + seconds * state.fps, state.h_values[i] + seconds * s
+
+
+def test_opens_on_the_demo(window: MainWindow) -> None:
+    """Both plots, the strip and the table; ~0 on the exact segment, the stepnext difference with its reason."""
+    assert window.model.document.format == "demo"
+    assert window.curve_dock.names() == ["demo.weighted", "demo.nonweighted"]
+    assert window.maya_plot.isVisible() and window.houdini_plot.isVisible()
+    assert window.strip.isVisible() and window.table.isVisible()
+    assert window.table.table_model.rowCount() == 8
+    assert window.maya_plot.curve.data()[0].size > 100
+    assert window.houdini_plot.curve.data()[0].size > 100
+    state = window.model.state()
+    report = cv.compare(state.maya, state.houdini)
+    x, diff = window.strip.drawn()
+    exact = (x >= 1) & (x <= 13)
+    assert exact.sum() > 20 and np.nanmax(diff[exact]) < 1e-9
+    at25 = np.flatnonzero(x == 25.0)
+    assert at25.size == 1
+    grid25 = np.flatnonzero(report.frames == 25.0)[0]
+    assert diff[at25[0]] == pytest.approx(
+        abs(report.maya_values[grid25] - report.houdini_values[grid25]), abs=1e-12
+    )
+    assert diff[at25[0]] > 1.0
+    tip = window.strip.tooltip_at(25.0)
+    assert "stepnext_span" in tip and "NOT exact" in tip
+    assert "exact" in window.strip.tooltip_at(5.0) and "NOT exact" not in window.strip.tooltip_at(
+        5.0
+    )
+    assert (25.0, 31.0) in window.strip.shaded and (1.0, 13.0) not in window.strip.shaded
+    header = window.strip.header.text()
+    assert f"{report.max_abs_error:.4g}" in header and f"{report.at_frame:g}" in header
+    assert "reconstructed" in header
+
+
+def test_drag_maya_out_handle(window: MainWindow) -> None:
+    """A real drag of a Maya out-handle: new angle and weight, Houdini = maya_to_houdini, both curves move; undo."""
+    plot = window.maya_plot
+    state0 = window.model.state()
+    before = (
+        state0.maya_out_angle[0],
+        state0.maya_out_weight[0],
+        state0.h_out_slope[0],
+        state0.h_out_accel[0],
+    )
+    maya_curve0 = plot.curve.data()[1].copy()
+    houdini_curve0 = window.houdini_plot.curve.data()[1].copy()
+    hx, hy = maya_out_handle(window, 0)
+    start = data_to_viewport(plot, hx, hy)
+    end = data_to_viewport(plot, hx - 1.5, hy + 1.2)
+    grabbed = plot.vb.mapViewToScene(QPointF(hx, hy)) - plot.mapToScene(
+        start
+    )  # sub-pixel grab offset
+    drag(plot, start, end)
+    state = window.model.state()
+    angle, weight = state.maya_out_angle[0], state.maya_out_weight[0]
+    assert (angle, weight) != before[:2]
+    # The handle follows the mouse: it ends where the mouse let go, plus the grab offset.
+    released = plot.vb.mapSceneToView(plot.mapToScene(end) + grabbed)
+    ex, ey = released.x(), released.y()
+    assert angle == pytest.approx(math.degrees(math.atan2(ey - 0.0, ex - 1.0)), abs=1e-6)
+    assert weight == pytest.approx(math.hypot(ex - 1.0, ey - 0.0), rel=1e-6)
+    slope, accel = cv.maya_to_houdini(angle, weight, state.fps)
+    assert state.h_out_slope[0] == pytest.approx(slope, abs=1e-9)
+    assert state.h_out_accel[0] == pytest.approx(accel, abs=1e-9)
+    assert not np.array_equal(plot.curve.data()[1], maya_curve0)
+    assert not np.array_equal(window.houdini_plot.curve.data()[1], houdini_curve0)
+    assert window.isWindowModified()
+    assert window.model.undo_stack.count() == 1
+    window.model.undo_stack.undo()
+    QApplication.processEvents()
+    state = window.model.state()
+    assert (
+        state.maya_out_angle[0],
+        state.maya_out_weight[0],
+        state.h_out_slope[0],
+        state.h_out_accel[0],
+    ) == before
+    assert not window.isWindowModified()
+
+
+def test_drag_houdini_out_handle(window: MainWindow) -> None:
+    """A real drag of a Houdini out-handle: new slope and accel, Maya = houdini_to_maya; undo."""
+    plot = window.houdini_plot
+    state0 = window.model.state()
+    before = (
+        state0.maya_out_angle[0],
+        state0.maya_out_weight[0],
+        state0.h_out_slope[0],
+        state0.h_out_accel[0],
+    )
+    hx, hy = houdini_out_handle(window, 0)
+    start = data_to_viewport(plot, hx, hy)
+    end = QPoint(start.x() - 25, start.y() + 30)
+    grabbed = plot.vb.mapViewToScene(QPointF(hx, hy)) - plot.mapToScene(start)
+    drag(plot, start, end)
+    state = window.model.state()
+    assert (state.h_out_slope[0], state.h_out_accel[0]) != before[2:]
+    released = plot.vb.mapSceneToView(plot.mapToScene(end) + grabbed)
+    seconds = (released.x() - state.frames[0]) / state.fps
+    assert state.h_out_slope[0] == pytest.approx(
+        (released.y() - state.h_values[0]) / seconds, rel=1e-6
+    )
+    assert state.h_out_accel[0] == pytest.approx(
+        math.hypot(seconds, released.y() - state.h_values[0]), rel=1e-6
+    )
+    angle, weight = cv.houdini_to_maya(state.h_out_slope[0], state.h_out_accel[0], state.fps)
+    assert state.maya_out_angle[0] == pytest.approx(angle, abs=1e-9)
+    assert state.maya_out_weight[0] == pytest.approx(weight, abs=1e-9)
+    window.model.undo_stack.undo()
+    state = window.model.state()
+    assert (
+        state.maya_out_angle[0],
+        state.maya_out_weight[0],
+        state.h_out_slope[0],
+        state.h_out_accel[0],
+    ) == before
+
+
+def test_drag_key_snaps_and_shift_keeps_one_axis(window: MainWindow) -> None:
+    """Dragging a key moves it in frames (snapped) and value; with Shift only along one axis."""
+    plot = window.maya_plot
+    state = window.model.state()
+    start = data_to_viewport(plot, state.frames[1], state.maya_values[1])
+    drag(plot, start, data_to_viewport(plot, state.frames[1] + 2.3, state.maya_values[1] - 1.0))
+    moved = window.model.state()
+    assert moved.frames[1] == 15.0
+    assert moved.maya_values[1] == pytest.approx(5.0, abs=0.1)
+    assert moved.houdini.keys[1].frame == 15.0
+    window.model.undo_stack.undo()
+    start = data_to_viewport(plot, state.frames[1], state.maya_values[1])
+    drag(
+        plot,
+        start,
+        QPoint(start.x() + 5, start.y() + 60),
+        modifiers=Qt.KeyboardModifier.ShiftModifier,
+    )
+    moved = window.model.state()
+    assert moved.frames[1] == 13.0  # vertical drag: frame kept
+    assert moved.maya_values[1] < 6.0
+
+
+def test_select_click_box_and_table(window: MainWindow) -> None:
+    """Click selects a key, Shift-click adds, a box selects; the table shows the same selection."""
+    plot = window.maya_plot
+    state = window.model.state()
+    click(plot, data_to_viewport(plot, state.frames[2], state.maya_values[2]))
+    assert window.model.selection == {2}
+    click(
+        plot,
+        data_to_viewport(plot, state.frames[4], state.maya_values[4]),
+        Qt.KeyboardModifier.ShiftModifier,
+    )
+    assert window.model.selection == {2, 4}
+    assert {i.row() for i in window.table.selectionModel().selectedRows()} == {2, 4}
+    top_left = data_to_viewport(plot, 30.0, 3.5)
+    bottom_right = data_to_viewport(plot, 44.0, 0.5)
+    drag(plot, top_left, bottom_right)
+    assert window.model.selection == {4, 5}
+    window.table.selectRow(6)
+    assert window.model.selection == {6}
+    click(plot, data_to_viewport(plot, 8.0, -0.6))  # empty space clears
+    assert window.model.selection == frozenset()
+
+
+def test_double_click_inserts_and_delete_deletes(window: MainWindow) -> None:
+    """Double-click on the curve inserts a key on it; the Delete key removes the selection."""
+    plot = window.maya_plot
+    value = float(window.model.state().maya.evaluate(7.0))
+    click(plot, data_to_viewport(plot, 7.0, value), double=True)
+    state = window.model.state()
+    assert state.n_keys == 9 and state.frames[1] == 7.0
+    assert state.maya_values[1] == pytest.approx(value, abs=1e-9)
+    assert window.table.table_model.rowCount() == 9
+    plot.setFocus()
+    window.act_delete.trigger()
+    assert window.model.state().n_keys == 8
+    click(plot, data_to_viewport(plot, 7.0, value + 3.0), double=True)  # off the curve: nothing
+    assert window.model.state().n_keys == 8
+
+
+def test_typing_in_the_table(window: MainWindow, qtbot) -> None:  # type: ignore[no-untyped-def]
+    """Typing a weight updates Houdini's columns and both plots; bad entries are refused with a message."""
+    table = window.table
+    tm = table.table_model
+    index = tm.index(0, column_of("maya_out_weight"))
+    maya_curve0 = window.maya_plot.curve.data()[1].copy()
+    houdini_curve0 = window.houdini_plot.curve.data()[1].copy()
+    table.setFocus()
+    table.setCurrentIndex(index)
+    table.edit(index)
+    editor = QApplication.focusWidget()
+    assert editor is not None and editor is not table
+    editor.selectAll()
+    qtbot.keyClicks(editor, "6.5")
+    qtbot.keyClick(editor, Qt.Key.Key_Return)
+    QApplication.processEvents()
+    state = window.model.state()
+    assert state.maya_out_weight[0] == 6.5
+    slope, accel = cv.maya_to_houdini(35.0, 6.5, 24.0)
+    assert float(
+        tm.index(0, column_of("h_out_accel")).data(Qt.ItemDataRole.EditRole)
+    ) == pytest.approx(accel, abs=1e-9)
+    assert float(
+        tm.index(0, column_of("h_out_slope")).data(Qt.ItemDataRole.EditRole)
+    ) == pytest.approx(slope, abs=1e-9)
+    assert not np.array_equal(window.maya_plot.curve.data()[1], maya_curve0)
+    assert not np.array_equal(window.houdini_plot.curve.data()[1], houdini_curve0)
+    for bad, why in (("-2", "negative"), ("heavy", "not a number")):
+        before = window.model.state()
+        assert not tm.setData(index, bad, Qt.ItemDataRole.EditRole)
+        assert window.model.state() is before
+        assert (
+            "Refused" in window.statusBar().currentMessage()
+            and why in window.statusBar().currentMessage()
+        )
+
+
+def test_fps_combo_reconverts(window: MainWindow) -> None:
+    """Choosing 'pal' converts again: slopes change by 25/24, angles and weights stay."""
+    before = window.model.state()
+    combo = window.fps_combo
+    combo.setCurrentIndex(combo.findData(25.0))
+    combo.activated.emit(combo.currentIndex())
+    after = window.model.state()
+    np.testing.assert_allclose(after.maya_out_angle, before.maya_out_angle, atol=1e-12)
+    np.testing.assert_allclose(after.maya_out_weight, before.maya_out_weight, atol=1e-12)
+    expected, _ = cv.maya_to_houdini(after.maya_out_angle, after.maya_out_weight, 25.0)
+    np.testing.assert_allclose(after.h_out_slope, expected, rtol=1e-9, atol=1e-9)
+    assert after.h_out_slope[0] != before.h_out_slope[0]
+    assert window.houdini_plot.time_axis.fps == 25.0
+    combo.setEditText("120")
+    window._fps_typed()
+    assert window.model.state().fps == 120.0
+    combo.setEditText("fast")
+    window._fps_typed()
+    assert window.model.state().fps == 120.0
+    assert "not a frame rate" in window.statusBar().currentMessage()
+
+
+CORPUS_FILES = [
+    ("maya/ssbh_editor_example.anim", "anim"),
+    ("houdini/sidefxlabs_dembones_sphere1.chn", "chn"),
+    ("fbx/ufbx_maya_tangent_spline_7700_ascii.fbx", "fbx"),
+    ("maya/MayaPref_EyeBlink_animation.ma", "ma"),
+    ("maya/PixelRenderer_animation.atom", "atom"),
+    ("houdini/sidefxlabs_simple_shapes.1.0.hip", "hip"),
+    ("houdini/opscript_jellyfish_chkey_excerpt.cmd", "hscript"),
+]
+
+
+@pytest.mark.parametrize(("name", "fmt"), CORPUS_FILES)
+def test_open_each_format(window: MainWindow, corpus: Path, name: str, fmt: str) -> None:
+    """open_path (File > Open's code path) shows each corpus file's curves in the curve list."""
+    path = corpus / name
+    document = cv.load(path)
+    assert window.open_path(path), window.last_error
+    assert window.curve_dock.names() == [c.name for c in document.curves]
+    assert window.path == path and window.model.document.format == fmt
+    assert window.model.state() is not None and window.model.state().n_keys == len(
+        document.curves[0].keys
+    )
+    assert window.windowTitle().startswith(path.name)
+
+
+def test_open_json_document(window: MainWindow, tmp_path: Path) -> None:
+    """A JSON document written by curveview opens with its curves."""
+    path = tmp_path / "two.json"
+    cv.save(window.model.current_document(), path)
+    assert window.open_path(path), window.last_error
+    assert window.curve_dock.names() == ["demo.weighted", "demo.nonweighted"]
+
+
+def test_curve_list_filter(window: MainWindow, corpus: Path) -> None:
+    """The filter box narrows a long curve list (sidefxlabs_simple_shapes.1.0.hip)."""
+    path = corpus / "houdini" / "sidefxlabs_simple_shapes.1.0.hip"
+    assert window.open_path(path), window.last_error
+    names = window.curve_dock.names()
+    assert len(names) > 10
+    word = names[-1].split("/")[-1]
+    window.curve_dock.filter.setText(word)
+    shown = window.curve_dock.names()
+    assert 1 <= len(shown) < len(names) and all(word.lower() in n.lower() for n in shown)
+    window.curve_dock.view.setCurrentIndex(window.curve_dock.proxy.index(0, 0))
+    assert window.model.state().name == shown[0]
+
+
+def test_broken_file_keeps_the_document(window: MainWindow, tmp_path: Path) -> None:
+    """A broken file shows an error naming the place, and the current document stays."""
+    bad = tmp_path / "broken.anim"
+    bad.write_text(
+        "animVersion 1.1;\nanim translate.translateX translateX pCube1 0 1 0;\nanimData {\n  keys {\n    1 banana;\n"
+    )
+    state = window.model.state()
+    window.model.set_number(0, "value", "0.5")  # unsaved work
+    window.ask_unsaved = lambda: "discard"
+    assert not window.open_path(bad)
+    assert window.errors and "broken.anim" in window.errors[-1][1]
+    assert window.model.document.format == "demo"
+    assert window.model.state().maya_values[0] == 0.5 and window.model.state() is not state
+    assert not window.open_path(tmp_path / "missing.chn")
+    assert "no such file" in window.last_error
+
+
+def test_close_asks_first(window: MainWindow) -> None:
+    """Closing with unsaved changes asks; Cancel keeps the window, Discard closes."""
+    window.model.set_number(0, "value", "2")
+    asked: list[int] = []
+
+    def cancel() -> str:
+        asked.append(1)
+        return "cancel"
+
+    window.ask_unsaved = cancel
+    assert not window.close()
+    assert asked and window.isVisible()
+    window.ask_unsaved = lambda: "discard"
+    assert window.close()
+
+
+def test_save_then_failed_save_keeps_the_old_file(
+    window: MainWindow, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A save writes the file and clears the mark; a save that fails half-way leaves the old file intact."""
+    from curveview.formats import json_doc
+
+    path = tmp_path / "curves.json"
+    window.model.set_number(0, "value", "2")
+    assert window.isWindowModified()
+    assert window.save_to(path)
+    assert not window.isWindowModified() and window.path == path
+    old = path.read_bytes()
+    assert cv.load(path).curves[0].keys[0].value == 2.0
+    window.model.set_number(0, "value", "3")
+    real_write = json_doc.write
+
+    def half_then_fail(document: object, target: Path) -> None:
+        real_write(document, target)  # type: ignore[arg-type]
+        data = Path(target).read_bytes()
+        Path(target).write_bytes(data[: len(data) // 2])
+        raise OSError("disk full")
+
+    monkeypatch.setattr(json_doc, "write", half_then_fail)
+    assert not window.save_to(path)
+    assert "disk full" in window.last_error
+    assert path.read_bytes() == old
+    assert window.isWindowModified()
+    assert not list(tmp_path.glob(".curves.json.*"))  # no temporary file left behind
+
+
+def test_export_converted_curves(window: MainWindow, tmp_path: Path) -> None:
+    """Exporting .chn writes the derived Houdini channels and keeps the unsaved mark."""
+    window.model.set_number(0, "value", "1")
+    path = tmp_path / "demo.chn"
+    assert window.save_to(path), window.last_error
+    channel = cv.load(path).curves[0]
+    expected = window.model.state().houdini
+    assert [k.frame for k in channel.keys] == [k.frame for k in expected.keys]
+    np.testing.assert_allclose(
+        [k.out_slope for k in channel.keys], [k.out_slope for k in expected.keys], rtol=1e-6
+    )
+    assert window.isWindowModified()
+
+
+def test_frame_keys(window: MainWindow) -> None:
+    """F frames the selection, A frames everything."""
+    window.model.set_selection({3})
+    window.frame_selection()
+    (x0, x1), (y0, y1) = window.maya_plot.vb.viewRange()
+    assert x0 < 25 < x1 and x1 - x0 < 20
+    window.frame_all()
+    (x0, x1), (y0, y1) = window.maya_plot.vb.viewRange()
+    assert x0 < 1 and x1 > 49 and y0 < 0 and y1 > 7
+    assert window.houdini_plot.vb.viewRange()[0] == pytest.approx([x0, x1])
+
+
+def test_handles_grabbable_on_short_spans_with_large_values(window: MainWindow) -> None:
+    """A one-frame span with values in the thousands: the handles are drawn apart from the key and hit first."""
+    keys = [
+        MayaKey(1, 0.0, "auto", "auto"),
+        MayaKey(2, 2000.0, "auto", "auto"),
+        MayaKey(40, -1500.0, "auto", "auto"),
+    ]
+    window.load_document(cv.Document(curves=[MayaCurve(keys, weighted=True, name="spiky")]), None)
+    window.frame_all()
+    QApplication.processEvents()
+    plot = window.maya_plot
+    key = plot.key_scene_pos(0)
+    handle = plot.handle_scene_pos(0, "out")
+    assert handle is not None
+    assert math.hypot(handle.x() - key.x(), handle.y() - key.y()) >= gplots.MIN_HANDLE_PX - 1e-6
+    hit = plot.hit_test(handle)
+    assert hit == gplots.Hit("handle", 0, "out")
+    assert plot.hit_test(key) == gplots.Hit("key", 0)
+    before = window.model.state().maya_out_angle[0]
+    drag(plot, plot.mapFromScene(handle), plot.mapFromScene(handle) + QPoint(0, -20))
+    assert window.model.state().maya_out_angle[0] > before
+
+
+def test_screenshot_run(tmp_path: Path, qapp) -> None:  # type: ignore[no-untyped-def]
+    """run(screenshot=...) saves a PNG of the window without an event loop and returns 0."""
+    out = tmp_path / "shot.png"
+    assert run(None, str(out)) == 0
+    image = QImage(str(out))
+    assert not image.isNull() and image.width() >= 1200 and image.height() >= 800
+    assert run(str(tmp_path / "nope.anim"), str(tmp_path / "x.png")) == 2
