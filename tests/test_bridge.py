@@ -253,3 +253,11 @@ def test_report_json_and_table() -> None:
     assert data["segments"][3]["reasons"][0]["code"] == "stepnext_span"
     table = report.format_table()
     assert "stepnext_span" in table and "demo.weighted" in table
+
+
+def test_one_key_expression_channel_has_a_reason() -> None:
+    curve = cv.MayaCurve([cv.MayaKey(1, 0.0)], fps=24)
+    channel = cv.HoudiniChannel([cv.HoudiniKey(1, 0.0, function="$FSTART")], fps=24)
+    report = cv.compare(curve, channel)
+    assert [r.code for r in report.reasons] == ["unevaluated_expression"]
+    assert not report.within(1.0)

@@ -738,12 +738,14 @@ def test_check_corpus(capsys: pytest.CaptureFixture[str], corpus: Path) -> None:
     assert len(rows) == 48
     off = {row[1]: row[6] for row in rows if row[5] != "ok"}
     assert off == {
-        "cgru_distrib_pyro_save_slices_exprsegments/f1": "not_evaluated",
+        "cgru_distrib_pyro_save_slices_exprsegments/f1": "unevaluated_expression",
         "cgru_distrib_pyro_save_slices_exprsegments/f2": "unevaluated_expression",
-        "cgru_distrib_pyro_save_slices_exprsegments/sopoutput": "not_evaluated",
-        "cgru_pdg_uniformforce1_constant/forcex": "not_evaluated",
-        "timeshift1/time": "not_evaluated",
-        "timeshift1/frange1": "not_evaluated",
+        "cgru_distrib_pyro_save_slices_exprsegments/sopoutput": "unevaluated_expression",
+        "cgru_pdg_uniformforce1_constant/forcex": "unevaluated_expression",
+        "timeshift1/time": "unevaluated_expression",
+        "timeshift1/frange1": "unevaluated_expression",
+        # The last key's function is the expression '0.20', which Houdini evaluates from there on.
+        "CONTROLLER/yTranslate": "unevaluated_expression",
     }
     # Everything else is exact to float rounding.
     assert all(float(row[3]) < 1e-12 for row in rows if row[5] == "ok")

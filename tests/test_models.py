@@ -178,3 +178,20 @@ def test_resolved_tangents_report_angle_and_weight() -> None:
     assert tan.out_weight[0] == pytest.approx(2.0)
     assert tan.out_x[0] == pytest.approx(3 * 2.0 * math.cos(math.radians(30)) / 24)
     assert tan.out_y[0] == pytest.approx(3 * 2.0 * math.sin(math.radians(30)))
+
+
+def test_expression_on_the_last_key_is_a_gap_from_there() -> None:
+    channel = cv.HoudiniChannel(
+        [cv.HoudiniKey(1, 0.0, function="linear()"), cv.HoudiniKey(11, 5.0, function="$FEND+1")],
+        fps=24,
+    )
+    with pytest.warns(cv.UnevaluatedExpressionWarning, match=r"\$FEND\+1"):
+        values = channel.evaluate([6.0, 11.0, 20.0])
+    assert values[0] == pytest.approx(2.5)
+    assert math.isnan(values[1]) and math.isnan(values[2])
+
+
+def test_one_key_expression_channel_is_a_gap_everywhere() -> None:
+    channel = cv.HoudiniChannel([cv.HoudiniKey(1, 3.0, function="$FSTART")], fps=24)
+    with pytest.warns(cv.UnevaluatedExpressionWarning):
+        assert np.isnan(channel.evaluate([-5.0, 1.0, 9.0])).all()

@@ -523,7 +523,21 @@ def compare(
     elif n == 1:
         mask = all_frames == frames[0]
         err, at = _max_at(diff, all_frames, mask)
-        segments.append(SegmentReport(0, frames[0], frames[0], "key", "key", err, at, ()))
+        reasons = _last_expression_reasons(channel, "the only key")
+        segments.append(SegmentReport(0, frames[0], frames[0], "key", "key", err, at, reasons))
+    if n > 1 and keys_match and channel.last_expression_unevaluated:
+        last = segments[-1]
+        segments[-1] = SegmentReport(
+            last.index,
+            last.start_frame,
+            last.end_frame,
+            last.maya_kind,
+            last.houdini_function,
+            last.max_abs_error,
+            last.at_frame,
+            last.reasons + _last_expression_reasons(channel, "the last key"),
+            last.part,
+        )
     if len(post_frames):
         mask = all_frames > frames[-1]
         segments.append(
@@ -540,6 +554,19 @@ def compare(
         all_frames,
         maya_values,
         houdini_values,
+    )
+
+
+def _last_expression_reasons(channel: HoudiniChannel, which: str) -> tuple[Reason, ...]:
+    if not channel.keys or not channel.last_expression_unevaluated:
+        return ()
+    key = channel.keys[-1]
+    return (
+        Reason(
+            "unevaluated_expression",
+            f"{which} of the Houdini channel (frame {key.frame:g}) carries expression {key.function!r}, which "
+            "Houdini evaluates from there on and curveview does not (drawn as a gap)",
+        ),
     )
 
 

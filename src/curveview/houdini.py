@@ -212,6 +212,15 @@ class HoudiniChannel:
         return tuple(function_name(k.function) for k in self.keys[:-1])
 
     @cached_property
+    def last_expression_unevaluated(self) -> bool:
+        """True when the last key carries an expression curveview does not evaluate.
+
+        Houdini evaluates that expression from the last key on (for a one-key
+        channel, everywhere), so curveview draws it as a gap there.
+        """
+        return bool(self.keys) and function_name(self.keys[-1].function) is None
+
+    @cached_property
     def warnings(self) -> tuple[str, ...]:
         """Messages about segments that are not evaluated (drawn as gaps)."""
         out = []
@@ -221,6 +230,13 @@ class HoudiniChannel:
                     f"channel {self.name!r}: segment {i} (frame {key.frame:g}) uses expression "
                     f"{key.function!r}, which curveview does not evaluate; drawn as a gap"
                 )
+        if self.last_expression_unevaluated:
+            key = self.keys[-1]
+            span = "everywhere" if len(self.keys) == 1 else f"from frame {key.frame:g} on"
+            out.append(
+                f"channel {self.name!r}: the last key (frame {key.frame:g}) uses expression "
+                f"{key.function!r}, which curveview does not evaluate; drawn as a gap {span}"
+            )
         return tuple(out)
 
     @cached_property
@@ -298,6 +314,8 @@ class HoudiniChannel:
             out[pre] = self._extrapolate(flat[pre], self.before, True)
         if np.any(post):
             out[post] = self._extrapolate(flat[post], self.after, False)
+        if self.last_expression_unevaluated:
+            out[np.ones(flat.shape, dtype=bool) if n == 1 else flat >= t_last] = np.nan
         return out.reshape(shape)
 
     def _evaluate_inside(self, t: FloatArray) -> FloatArray:

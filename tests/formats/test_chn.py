@@ -148,7 +148,12 @@ def test_corpus_chn_reproduces_stored_numbers(corpus: Path, name: str) -> None:
             if prev["accel"] is not None:
                 assert key.in_accel == prev["accel"][1]
             assert key.metadata["chn_options"] == seg["options"]
-            evaluable = i == n - 1 or channel.functions[i] is not None
+            # Houdini evaluates the last key's expression from that key on: a gap when curveview cannot.
+            evaluable = (
+                channel.functions[i] is not None
+                if i < n - 1
+                else not channel.last_expression_unevaluated
+            )
             if evaluable:
                 assert values[i] == pytest.approx(seg["value"][0], abs=1e-12)
             else:

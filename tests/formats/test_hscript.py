@@ -94,7 +94,11 @@ def test_opscript_numbers(jellyfish: Path) -> None:
         assert key.function == flags["F"]
         assert key.metadata["tie"] == flags["T"]
         assert key.metadata.get("auto") == flags.get("o")
-        assert channel.evaluate([key.frame])[0] == pytest.approx(float(flags["v"]), abs=1e-12)
+        value = channel.evaluate([key.frame])[0]
+        if key is channel.keys[-1] and channel.last_expression_unevaluated:
+            assert math.isnan(value)  # Houdini evaluates the last key's expression from there on
+        else:
+            assert value == pytest.approx(float(flags["v"]), abs=1e-12)
     assert seen == COUNTS
 
 

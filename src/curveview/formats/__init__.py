@@ -9,6 +9,7 @@ optional packages (ufbx, pygltflib) are needed only for their formats.
 from __future__ import annotations
 
 import importlib
+import inspect
 import os
 import tempfile
 from collections.abc import Callable
@@ -86,12 +87,17 @@ def spec_for(path: str | Path, format: str | None = None) -> FormatSpec:
     raise FormatError(path, f"unknown file suffix {suffix or '(none)'!r}; expected one of {known}")
 
 
-def _reader(spec: FormatSpec) -> Callable[[Path], Document]:
+def _reader(spec: FormatSpec) -> Callable[..., Document]:
     module = spec.load_module()
     return module.read
 
 
-def load(path: str | Path, format: str | None = None) -> Document:
+def reader_takes_fps(spec: FormatSpec) -> bool:
+    """Whether the format's reader takes an ``fps`` (formats that store no frame rate)."""
+    return "fps" in inspect.signature(_reader(spec)).parameters
+
+
+def load(path: str | Path, format: str | None = None, fps: float | None = None) -> Document:
     """Read a file into a :class:`Document`.
 
     Parameters
@@ -100,6 +106,9 @@ def load(path: str | Path, format: str | None = None) -> Document:
         The file.
     format
         A format name from :data:`FORMATS`, to override the suffix.
+    fps
+        Frame rate for formats that store none (bare ``.chn``, glTF); ignored by
+        formats that store their own.
 
     Raises
     ------
@@ -113,7 +122,15 @@ def load(path: str | Path, format: str | None = None) -> Document:
     if file.is_dir():
         raise FormatError(file, "is a directory, expected a file")
     try:
-        document = _reader(spec)(file)
+        reader = _reader(spec)
+    except ImportError as error:
+        raise FormatError(
+            file, f"{spec.description} needs a package that is not installed: {error}"
+        ) from error
+    try:
+        document = (
+            reader(file, fps=fps) if fps is not None and reader_takes_fps(spec) else reader(file)
+        )
     except FormatError:
         raise
     except (
@@ -160,7 +177,12 @@ def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
     On any failure the temporary file is removed and ``path`` is left as it was.
     """
     directory = path.parent if str(path.parent) else Path(".")
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+    try:
+        fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+    except OSError as error:
+        raise FormatError(
+            path, f"cannot write: {error.strerror or error} (folder {directory})"
+        ) from error
     os.close(fd)
     tmp = Path(tmp_name)
     try:
