@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import curveview as cv
+from curveview.maya import KeyArrays
 
 
 @pytest.mark.parametrize(
@@ -195,3 +196,43 @@ def test_one_key_expression_channel_is_a_gap_everywhere() -> None:
     channel = cv.HoudiniChannel([cv.HoudiniKey(1, 3.0, function="$FSTART")], fps=24)
     with pytest.warns(cv.UnevaluatedExpressionWarning):
         assert np.isnan(channel.evaluate([-5.0, 1.0, 9.0])).all()
+
+
+def _arrays_of(keys: list[cv.MayaKey]) -> KeyArrays:
+    return KeyArrays.from_keys(keys)
+
+
+def test_from_arrays_equals_the_key_built_curve() -> None:
+    keys = [
+        cv.MayaKey(1, 0.0, "fixed", "fixed", 10.0, 2.0, 20.0, 3.0),
+        cv.MayaKey(7.5, 4.0, "auto", "step"),
+        cv.MayaKey(12, -1.0, "spline", "linear", out_angle=-30.0),
+    ]
+    built = cv.MayaCurve(keys, fps=30, weighted=True, post_infinity="cycle", name="n.a")
+    lazy = cv.MayaCurve.from_arrays(
+        _arrays_of(keys), fps=30, weighted=True, post_infinity="cycle", name="n.a"
+    )
+    assert lazy == built and built == lazy
+    assert list(lazy.keys) == keys and lazy.keys[1] == keys[1]
+    assert list(lazy.keys[1:]) == keys[1:]
+    frames = np.linspace(-5, 40, 451)
+    np.testing.assert_array_equal(lazy.evaluate(frames), built.evaluate(frames))
+    np.testing.assert_array_equal(lazy.tangents.out_angle, built.tangents.out_angle)
+    assert lazy.replace(keys=lazy.keys[:2]).keys == keys[:2]
+
+
+@pytest.mark.parametrize(
+    ("field", "index", "bad", "fragment"),
+    [
+        ("values", 1, np.nan, "value must be finite"),
+        ("frames", 2, np.inf, "frame must be finite"),
+        ("in_weights", 0, -1.0, "in_weight"),
+        ("out_angles", 1, 95.0, "out_angle"),
+        ("frames", 2, 0.5, "out of time order"),
+    ],
+)
+def test_from_arrays_names_the_bad_key(field: str, index: int, bad: float, fragment: str) -> None:
+    arrays = _arrays_of([cv.MayaKey(1, 0.0), cv.MayaKey(2, 1.0), cv.MayaKey(3, 2.0)])
+    getattr(arrays, field)[index] = bad
+    with pytest.raises(ValueError, match=fragment):
+        cv.MayaCurve.from_arrays(arrays, name="bad.curve")

@@ -14,8 +14,8 @@ fully vectorised: :meth:`MayaCurve.evaluate` takes an array of frames.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field, fields
 from functools import cached_property
 from typing import Any
 
@@ -115,6 +115,185 @@ class MayaKey:
             raise ValueError(f"key at frame {self.frame:g}: {error}") from None
 
 
+_TYPE_INDEX = {name: i for i, name in enumerate(TANGENT_TYPES)}
+_TYPE_NAMES = np.array(TANGENT_TYPES, dtype=object)
+
+
+@dataclass(frozen=True, eq=False)
+class KeyArrays:
+    """The keys of one curve as arrays (one entry per key).
+
+    Attributes
+    ----------
+    frames, values
+        Key frames and values.
+    in_types, out_types
+        Index of each key's tangent types in :data:`TANGENT_TYPES`.
+    in_angles, out_angles
+        Degrees in (frames, value) space; NaN where the key has none (computed).
+    in_weights, out_weights
+        Weights in (frames, value) space; NaN where the key has none.
+    """
+
+    frames: FloatArray
+    values: FloatArray
+    in_types: NDArray[np.int8]
+    out_types: NDArray[np.int8]
+    in_angles: FloatArray
+    in_weights: FloatArray
+    out_angles: FloatArray
+    out_weights: FloatArray
+
+    @classmethod
+    def from_keys(cls, keys: Sequence[MayaKey]) -> KeyArrays:
+        """The arrays of a sequence of :class:`MayaKey`."""
+        if isinstance(keys, LazyKeys):
+            return keys.arrays
+
+        def optional(values: list[float | None]) -> FloatArray:
+            return np.array([np.nan if v is None else v for v in values], dtype=np.float64)
+
+        return cls(
+            np.array([k.frame for k in keys], dtype=np.float64),
+            np.array([k.value for k in keys], dtype=np.float64),
+            np.array([_TYPE_INDEX[k.in_type] for k in keys], dtype=np.int8),
+            np.array([_TYPE_INDEX[k.out_type] for k in keys], dtype=np.int8),
+            optional([k.in_angle for k in keys]),
+            optional([k.in_weight for k in keys]),
+            optional([k.out_angle for k in keys]),
+            optional([k.out_weight for k in keys]),
+        )
+
+    def __len__(self) -> int:
+        return int(self.frames.shape[0])
+
+    def slice(self, index: slice) -> KeyArrays:
+        """The arrays of keys ``index``."""
+        return KeyArrays(*(getattr(self, f.name)[index] for f in fields(self)))
+
+    def validate(self, where: str) -> None:
+        """Raise ``ValueError`` naming the first key :class:`MayaKey` would refuse."""
+        n = len(self)
+        for f in fields(self):
+            if getattr(self, f.name).shape != (n,):
+                raise ValueError(
+                    f"{where}: {f.name} has shape {getattr(self, f.name).shape}, expected ({n},)"
+                )
+
+        def first(bad: NDArray[np.bool_], what: str) -> None:
+            if np.any(bad):
+                i = int(np.argmax(bad))
+                raise ValueError(f"{where}: key {i} (frame {self.frames[i]:g}): {what}")
+
+        first(~np.isfinite(self.frames), "frame must be finite")
+        first(~np.isfinite(self.values), "value must be finite")
+        for side in ("in", "out"):
+            types = getattr(self, f"{side}_types")
+            first((types < 0) | (types >= len(TANGENT_TYPES)), f"unknown {side} tangent type index")
+            angles = getattr(self, f"{side}_angles")
+            first(
+                np.isinf(angles) | (np.abs(np.nan_to_num(angles)) > 90.0),
+                f"{side}_angle must be within [-90, 90] degrees",
+            )
+            weights = getattr(self, f"{side}_weights")
+            first(
+                np.isinf(weights) | (np.nan_to_num(weights) < 0.0),
+                f"{side}_weight is a length and must be >= 0",
+            )
+
+
+def _unchecked_key(
+    frame: float,
+    value: float,
+    in_type: str,
+    out_type: str,
+    in_angle: float | None,
+    in_weight: float | None,
+    out_angle: float | None,
+    out_weight: float | None,
+) -> MayaKey:
+    """A MayaKey from numbers already validated in bulk by :meth:`KeyArrays.validate`."""
+    key = object.__new__(MayaKey)
+    set_ = object.__setattr__
+    set_(key, "frame", frame)
+    set_(key, "value", value)
+    set_(key, "in_type", in_type)
+    set_(key, "out_type", out_type)
+    set_(key, "in_angle", in_angle)
+    set_(key, "in_weight", in_weight)
+    set_(key, "out_angle", out_angle)
+    set_(key, "out_weight", out_weight)
+    return key
+
+
+def _optional_list(numbers: FloatArray) -> list[Any]:
+    objects = numbers.astype(object)
+    objects[np.isnan(numbers)] = None
+    return list(objects.tolist())
+
+
+class LazyKeys(Sequence[MayaKey]):
+    """A curve's keys held as :class:`KeyArrays`; :class:`MayaKey` objects are made on first use.
+
+    Readers of large files (hundreds of thousands of keys) build curves with
+    :meth:`MayaCurve.from_arrays`, so that loading costs numpy work only.  It
+    behaves as a tuple of keys: indexing, slicing (another ``LazyKeys``),
+    iteration, ``len`` and ``==`` with any sequence of keys.
+    """
+
+    __slots__ = ("_keys", "arrays")
+
+    def __init__(self, arrays: KeyArrays):
+        self.arrays = arrays
+        self._keys: tuple[MayaKey, ...] | None = None
+
+    def _materialise(self) -> tuple[MayaKey, ...]:
+        if self._keys is None:
+            a = self.arrays
+            self._keys = tuple(
+                map(
+                    _unchecked_key,
+                    a.frames.tolist(),
+                    a.values.tolist(),
+                    _TYPE_NAMES[a.in_types].tolist(),
+                    _TYPE_NAMES[a.out_types].tolist(),
+                    _optional_list(a.in_angles),
+                    _optional_list(a.in_weights),
+                    _optional_list(a.out_angles),
+                    _optional_list(a.out_weights),
+                )
+            )
+        return self._keys
+
+    def __len__(self) -> int:
+        return len(self.arrays)
+
+    def __getitem__(self, index: Any) -> Any:
+        if isinstance(index, slice):
+            return LazyKeys(self.arrays.slice(index))
+        return self._materialise()[index]
+
+    def __iter__(self) -> Iterator[MayaKey]:
+        return iter(self._materialise())
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, LazyKeys):
+            return all(
+                np.array_equal(
+                    getattr(self.arrays, f.name), getattr(other.arrays, f.name), equal_nan=True
+                )
+                for f in fields(self.arrays)
+            )
+        if isinstance(other, Sequence) and not isinstance(other, str):
+            return len(self) == len(other) and all(a == b for a, b in zip(self, other, strict=True))
+        return NotImplemented
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return f"LazyKeys({len(self)} keys)"
+
+
 @dataclass(frozen=True)
 class MayaTangents:
     """The resolved tangents of every key of a curve, as arrays (one entry per key).
@@ -182,6 +361,22 @@ class MayaCurve:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
+        if isinstance(self.keys, LazyKeys):
+            keys: Sequence[MayaKey] = self.keys
+            frames = self.keys.arrays.frames
+            bad = ~(frames[1:] > frames[:-1])
+            if np.any(bad):
+                i = int(np.argmax(bad)) + 1
+                raise ValueError(
+                    f"curve {self.name!r}: keys out of time order: key {i} at frame {frames[i]:g} "
+                    f"does not come after key {i - 1} at frame {frames[i - 1]:g}"
+                )
+        else:
+            keys = self._checked_keys()
+        set_(self, "keys", keys)
+        self._check_settings()
+
+    def _checked_keys(self) -> tuple[MayaKey, ...]:
         keys = tuple(self.keys) if isinstance(self.keys, Iterable) else self.keys
         for i, key in enumerate(keys):
             if not isinstance(key, MayaKey):
@@ -194,7 +389,10 @@ class MayaCurve:
                     f"curve {self.name!r}: keys out of time order: key {i} at frame {keys[i].frame:g} "
                     f"does not come after key {i - 1} at frame {keys[i - 1].frame:g}"
                 )
-        set_(self, "keys", keys)
+        return keys
+
+    def _check_settings(self) -> None:
+        set_ = object.__setattr__
         set_(self, "fps", check_fps(self.fps, f"curve {self.name!r}: fps"))
         set_(self, "weighted", bool(self.weighted))
         for attr in ("pre_infinity", "post_infinity"):
@@ -208,10 +406,52 @@ class MayaCurve:
 
     # -- arrays ---------------------------------------------------------------
 
+    @classmethod
+    def from_arrays(
+        cls,
+        arrays: KeyArrays,
+        fps: float = 24.0,
+        weighted: bool = False,
+        pre_infinity: str = "constant",
+        post_infinity: str = "constant",
+        name: str = "",
+        metadata: Mapping[str, Any] | None = None,
+        validated: bool = False,
+    ) -> MayaCurve:
+        """A curve from key arrays, validated with numpy; key objects are made only if asked for.
+
+        Parameters
+        ----------
+        arrays
+            The keys.
+        fps, weighted, pre_infinity, post_infinity, name, metadata
+            As for the constructor.
+        validated
+            True when the caller has already run :meth:`KeyArrays.validate` on these
+            arrays (or on a larger array they are a slice of), as a reader of a
+            file with thousands of curves does once for the whole file.  Key order
+            is checked either way.
+
+        Raises
+        ------
+        ValueError
+            Naming the first key that :class:`MayaKey` would refuse, or keys out of order.
+        """
+        if not validated:
+            arrays.validate(f"curve {name!r}")
+        return cls(
+            LazyKeys(arrays), fps, weighted, pre_infinity, post_infinity, name, metadata or {}
+        )
+
+    @cached_property
+    def key_arrays(self) -> KeyArrays:
+        """The keys as arrays (frames, values, type indices, angles and weights with NaN for None)."""
+        return KeyArrays.from_keys(self.keys)
+
     @cached_property
     def frames(self) -> FloatArray:
         """Key frames."""
-        return np.array([k.frame for k in self.keys], dtype=np.float64)
+        return self.key_arrays.frames
 
     @cached_property
     def seconds(self) -> FloatArray:
@@ -221,21 +461,18 @@ class MayaCurve:
     @cached_property
     def values(self) -> FloatArray:
         """Key values."""
-        return np.array([k.value for k in self.keys], dtype=np.float64)
+        return self.key_arrays.values
 
     @cached_property
     def span_kinds(self) -> NDArray[np.int8]:
         """Kind of each span (``SPAN_CURVE``, ``SPAN_LINEAR``, ``SPAN_STEP``, ``SPAN_STEPNEXT``)."""
-        n = len(self.keys)
-        kinds = np.full(max(n - 1, 0), SPAN_CURVE, dtype=np.int8)
-        for i in range(n - 1):
-            out_type, in_type = self.keys[i].out_type, self.keys[i + 1].in_type
-            if out_type == "linear" and in_type == "linear":
-                kinds[i] = SPAN_LINEAR
-            elif out_type == "step":
-                kinds[i] = SPAN_STEP
-            elif out_type == "stepnext":
-                kinds[i] = SPAN_STEPNEXT
+        arrays = self.key_arrays
+        out_types, in_types = arrays.out_types[:-1], arrays.in_types[1:]
+        kinds = np.full(max(len(arrays) - 1, 0), SPAN_CURVE, dtype=np.int8)
+        linear = _TYPE_INDEX["linear"]
+        kinds[(out_types == linear) & (in_types == linear)] = SPAN_LINEAR
+        kinds[out_types == _TYPE_INDEX["step"]] = SPAN_STEP
+        kinds[out_types == _TYPE_INDEX["stepnext"]] = SPAN_STEPNEXT
         return kinds
 
     @cached_property
@@ -430,7 +667,7 @@ def _computed_directions(curve: MayaCurve, side: str) -> tuple[FloatArray, Float
     """Tangent vectors (seconds, value) each key would get from its type on ``side``."""
     t, v = curve.seconds, curve.values
     n = len(t)
-    types = [getattr(k, f"{side}_type") for k in curve.keys]
+    types = _TYPE_NAMES[getattr(curve.key_arrays, f"{side}_types")]
     if n == 1:
         return np.ones(1), np.zeros(1)
     dt = np.diff(t)
@@ -455,7 +692,7 @@ def _computed_directions(curve: MayaCurve, side: str) -> tuple[FloatArray, Float
 
     x = span_t.copy()
     y = np.zeros(n)
-    type_array = np.array(types)
+    type_array = types.astype(str)
 
     # auto, automix, autoease (AnimX).
     auto_mask = np.isin(type_array, ("auto", "automix", "autoease")) & interior
@@ -538,18 +775,8 @@ def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
             if n > 1
             else np.ones(1)
         )
-        angles = np.array(
-            [
-                np.nan if getattr(k, f"{side}_angle") is None else getattr(k, f"{side}_angle")
-                for k in curve.keys
-            ]
-        )
-        weights = np.array(
-            [
-                np.nan if getattr(k, f"{side}_weight") is None else getattr(k, f"{side}_weight")
-                for k in curve.keys
-            ]
-        )
+        angles = getattr(curve.key_arrays, f"{side}_angles")
+        weights = getattr(curve.key_arrays, f"{side}_weights")
         has_angle = ~np.isnan(angles)
         has_weight = ~np.isnan(weights) & curve.weighted
         theta = np.radians(np.where(has_angle, angles, 0.0))

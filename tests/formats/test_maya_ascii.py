@@ -580,14 +580,14 @@ def test_curves_from_arrays_refuses_bad_arrays() -> None:
         metadata=[{}],
         fps=24.0,
     )
-    with pytest.raises(ValueError, match="value is not finite"):
+    with pytest.raises(ValueError, match="curve 'a': key 1 .*value must be finite"):
         maya_ascii.curves_from_arrays(arrays)
     arrays.values = np.zeros(2)
-    with pytest.raises(ValueError, match="angle"):
+    with pytest.raises(ValueError, match="key 0 .*in_angle"):
         maya_ascii.curves_from_arrays(arrays)
     arrays.in_angles = np.full(2, np.nan)
     arrays.out_weights = np.array([-1.0, np.nan])
-    with pytest.raises(ValueError, match="weight"):
+    with pytest.raises(ValueError, match="key 0 .*out_weight"):
         maya_ascii.curves_from_arrays(arrays)
     arrays.out_weights = np.full(2, np.nan)
     assert maya_ascii.curves_from_arrays(arrays)[0].keys == (

@@ -28,11 +28,10 @@ key is the :class:`~curveview.maya.MayaKey` object itself.
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import gc
 import math
 import re
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -41,7 +40,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from curveview.document import Document, FormatError
-from curveview.maya import INFINITY_MODES, TANGENT_TYPES, MayaCurve, MayaKey
+from curveview.maya import INFINITY_MODES, TANGENT_TYPES, MayaCurve
+from curveview.maya import KeyArrays as CoreKeyArrays
 from curveview.units import check_fps, fps_from_maya_unit
 
 FloatArray = NDArray[np.float64]
@@ -362,8 +362,35 @@ class KeyArrays:
     fps: float
 
 
-def check_key_arrays(arrays: KeyArrays) -> str | None:
-    """What :class:`~curveview.maya.MayaKey` would reject in ``arrays``, or None if nothing."""
+def core_key_arrays(arrays: KeyArrays, index: slice | None = None) -> CoreKeyArrays:
+    """The core's :class:`~curveview.maya.KeyArrays` of the file's keys (or of ``index``)."""
+    part = index if index is not None else slice(None)
+    return CoreKeyArrays(
+        np.asarray(arrays.frames[part], dtype=np.float64),
+        np.asarray(arrays.values[part], dtype=np.float64),
+        np.asarray(arrays.in_types[part], dtype=np.int8),
+        np.asarray(arrays.out_types[part], dtype=np.int8),
+        np.asarray(arrays.in_angles[part], dtype=np.float64),
+        np.asarray(arrays.in_weights[part], dtype=np.float64),
+        np.asarray(arrays.out_angles[part], dtype=np.float64),
+        np.asarray(arrays.out_weights[part], dtype=np.float64),
+    )
+
+
+def curves_from_arrays(arrays: KeyArrays) -> list[MayaCurve]:
+    """Build the :class:`~curveview.maya.MayaCurve` of every curve in ``arrays``.
+
+    The whole file's keys are validated with numpy once
+    (:meth:`~curveview.maya.KeyArrays.validate`); each curve then holds a slice of
+    them, and its :class:`~curveview.maya.MayaKey` objects are made only when
+    something asks for them.
+
+    Raises
+    ------
+    ValueError
+        If the arrays hold something a key may not have (naming the curve and key),
+        or a curve is not valid (keys out of order, unknown infinity mode).
+    """
     n = len(arrays.frames)
     for name in (
         "values",
@@ -375,150 +402,41 @@ def check_key_arrays(arrays: KeyArrays) -> str | None:
         "out_weights",
     ):
         if len(getattr(arrays, name)) != n:
-            return f"{name} has {len(getattr(arrays, name))} entries for {n} keys"
+            raise ValueError(f"{name} has {len(getattr(arrays, name))} entries for {n} keys")
     if len(arrays.offsets) != len(arrays.names) + 1 or (n and arrays.offsets[-1] != n):
-        return "offsets do not cover the keys"
-    if not np.all(np.isfinite(arrays.frames)):
-        return "a key frame is not finite"
-    if not np.all(np.isfinite(arrays.values)):
-        return "a key value is not finite"
-    for types in (arrays.in_types, arrays.out_types):
-        if np.any((types < 0) | (types >= len(TANGENT_TYPES))):
-            return "a tangent type index is outside TANGENT_TYPES"
-    for angle in (arrays.in_angles, arrays.out_angles):
-        given = angle[~np.isnan(angle)]
-        if np.any(~np.isfinite(given) | (np.abs(given) > 90.0)):
-            return "a tangent angle is outside [-90, 90] degrees"
-    for weight in (arrays.in_weights, arrays.out_weights):
-        given = weight[~np.isnan(weight)]
-        if np.any(~np.isfinite(given) | (given < 0.0)):
-            return "a tangent weight is negative or not finite"
-    return None
-
-
-_KEY_FIELDS = (
-    "frame",
-    "value",
-    "in_type",
-    "out_type",
-    "in_angle",
-    "in_weight",
-    "out_angle",
-    "out_weight",
-)
-
-
-def _make_key_factory() -> Callable[..., MayaKey]:
-    """A MayaKey constructor for numbers already validated in bulk.
-
-    :class:`~curveview.maya.MayaKey` checks each key in ``__post_init__``, about ten
-    microseconds a key.  :func:`curves_from_arrays` checks the whole file's arrays
-    with numpy first (:func:`check_key_arrays`: finite numbers, angles within ±90°,
-    weights >= 0, types from ``TANGENT_TYPES``), then sets the fields as the
-    dataclass's own ``__init__`` does.  Should ``MayaKey`` change shape, the
-    checked constructor is used instead.
-    """
-    names = tuple(f.name for f in dataclasses.fields(MayaKey))
-    if names != _KEY_FIELDS or "__slots__" in vars(MayaKey):
-        return MayaKey
-
-    new = object.__new__
-    set_ = object.__setattr__
-
-    def make(
-        frame: float,
-        value: float,
-        in_type: str,
-        out_type: str,
-        in_angle: float | None,
-        in_weight: float | None,
-        out_angle: float | None,
-        out_weight: float | None,
-    ) -> MayaKey:
-        key = new(MayaKey)
-        set_(key, "frame", frame)
-        set_(key, "value", value)
-        set_(key, "in_type", in_type)
-        set_(key, "out_type", out_type)
-        set_(key, "in_angle", in_angle)
-        set_(key, "in_weight", in_weight)
-        set_(key, "out_angle", out_angle)
-        set_(key, "out_weight", out_weight)
-        return key
-
-    return make
-
-
-_make_key = _make_key_factory()
-_TYPE_NAMES = np.array(TANGENT_TYPES, dtype=object)
-
-
-def _optional_list(numbers: FloatArray) -> list[Any]:
-    """``numbers`` as a list of floats, with None where they are NaN."""
-    missing = np.isnan(numbers)
-    if not np.any(missing):
-        return numbers.tolist()
-    if np.all(missing):
-        return [None] * len(numbers)
-    objects = numbers.astype(object)
-    objects[missing] = None
-    return objects.tolist()
-
-
-def curves_from_arrays(arrays: KeyArrays) -> list[MayaCurve]:
-    """Build the :class:`~curveview.maya.MayaCurve` of every curve in ``arrays``.
-
-    Raises
-    ------
-    ValueError
-        If the arrays hold something a key may not have (see :func:`check_key_arrays`),
-        or a curve is not valid (keys out of order, unknown infinity mode).
-    """
-    problem = check_key_arrays(arrays)
-    if problem:
-        raise ValueError(problem)
+        raise ValueError("offsets do not cover the keys")
     for modes in (arrays.pre_infinity, arrays.post_infinity):
         for mode in modes:
             if mode not in INFINITY_MODES:
                 raise ValueError(f"unknown infinity mode {mode!r}")
     fps = check_fps(arrays.fps)
     offsets = arrays.offsets.tolist()
-    curves: list[MayaCurve] = []
     count = len(arrays.names)
-    first = 0
+    try:
+        core_key_arrays(arrays).validate("file")
+    except ValueError:
+        # Find the curve, for a message that names it and its own key index.
+        for i in range(count):
+            core_key_arrays(arrays, slice(offsets[i], offsets[i + 1])).validate(
+                f"curve {arrays.names[i]!r}"
+            )
+        raise
+    everything = core_key_arrays(arrays)
+    curves: list[MayaCurve] = []
     with paused_gc():
-        while first < count:
-            # A run of whole curves holding about _KEY_CHUNK keys.
-            last = first + 1
-            while last < count and offsets[last + 1] - offsets[first] <= _KEY_CHUNK:
-                last += 1
-            k0, k1 = offsets[first], offsets[last]
-            keys = list(
-                map(
-                    _make_key,
-                    arrays.frames[k0:k1].tolist(),
-                    arrays.values[k0:k1].tolist(),
-                    _TYPE_NAMES[arrays.in_types[k0:k1]].tolist(),
-                    _TYPE_NAMES[arrays.out_types[k0:k1]].tolist(),
-                    _optional_list(arrays.in_angles[k0:k1]),
-                    _optional_list(arrays.in_weights[k0:k1]),
-                    _optional_list(arrays.out_angles[k0:k1]),
-                    _optional_list(arrays.out_weights[k0:k1]),
+        for i in range(count):
+            curves.append(
+                MayaCurve.from_arrays(
+                    everything.slice(slice(offsets[i], offsets[i + 1])),
+                    fps=fps,
+                    weighted=arrays.weighted[i],
+                    pre_infinity=arrays.pre_infinity[i],
+                    post_infinity=arrays.post_infinity[i],
+                    name=arrays.names[i],
+                    metadata=arrays.metadata[i],
+                    validated=True,
                 )
             )
-            for i in range(first, last):
-                curves.append(
-                    MayaCurve(
-                        keys=tuple(keys[offsets[i] - k0 : offsets[i + 1] - k0]),
-                        fps=fps,
-                        weighted=arrays.weighted[i],
-                        pre_infinity=arrays.pre_infinity[i],
-                        post_infinity=arrays.post_infinity[i],
-                        name=arrays.names[i],
-                        metadata=arrays.metadata[i],
-                    )
-                )
-            first = last
     return curves
 
 
@@ -1379,7 +1297,7 @@ __all__ = [
     "TANGENT_CODES",
     "KeyArrays",
     "Source",
-    "check_key_arrays",
+    "core_key_arrays",
     "curves_from_arrays",
     "fps_from_time_unit",
     "normalise_angular_unit",
