@@ -382,3 +382,20 @@ def test_chkey_lines_match_regex_count(jellyfish: Path) -> None:
     text = jellyfish.read_text()
     assert len(re.findall(r"^chadd ", text, re.M)) == len(COUNTS)
     assert len(re.findall(r"^chkey ", text, re.M)) == sum(COUNTS.values())
+
+
+def test_long_numbers_before_a_bad_one_fail_in_linear_time(tmp_path: Path) -> None:
+    """Found by the fuzz test: two 400-digit times before a NaN took 4.4 s (regex backtracking,
+    cubic in the number length).  With 5,000-digit numbers that would be hours; now it is instant."""
+    import time
+
+    long_a, long_b = "9" * 5000, "9" * 5001
+    path = tmp_path / "long.cmd"
+    path.write_text(
+        f"chadd -t 0 4 C y\nchkey -t {long_a} -v 1 -F 'bezier()' C/y\n"
+        f"chkey -t {long_b} -v 2 -F 'bezier()' C/y\nchkey -t 0 -v nan -F 'bezier()' C/y\n"
+    )
+    start = time.perf_counter()
+    with pytest.raises(cv.FormatError, match=r"long\.cmd:4: expected a finite number, got 'nan'"):
+        cv.load(path)
+    assert time.perf_counter() - start < 10.0

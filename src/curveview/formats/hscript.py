@@ -85,9 +85,11 @@ _BLANKS = re.compile(r"(?:[ \t\r\f\v]+|\\\n)+")
 _WORD = re.compile(r"""(?:'[^'\n]*'|"(?:\\[^\n]|[^"\\\n])*"|\\[^\n]|[^\s'"\\;])+""")
 _PIECE = re.compile(r"""'([^']*)'|"((?:\\.|[^"\\])*)"|\\(.)|([^'"\\]+)""", re.DOTALL)
 _DQ_ESCAPE = re.compile(r"""\\(["\\$`])""")
-_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+# Possessive quantifiers: a bad number late in a long run fails in linear time,
+# without the regex backtracking through every digit of every earlier number.
+_NUMBER = r"[-+]?+(?:\d++(?:\.\d*+)?+|\.\d++)(?:[eE][-+]?+\d++)?+"
 _NUMBER_RE = re.compile(_NUMBER)
-_NUMBER_LINES = re.compile(rf"(?:{_NUMBER}\n)*{_NUMBER}")
+_NUMBER_LINES = re.compile(rf"(?:{_NUMBER}\n)*+{_NUMBER}")
 _FPS_HINT = re.compile(r"^#\s*curveview\s+fps\s+(\S+)\s*$", re.MULTILINE)
 _SIMPLE_LINE = re.compile(r"[ \t]*(?:(?:'[^'\n]*'|[^\s'\"\\;#]+)(?:[ \t]+|$))*")
 _SIMPLE_WORD = re.compile(r"'([^']*)'|([^\s']+)")
