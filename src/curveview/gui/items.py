@@ -17,8 +17,9 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 from numpy.typing import NDArray
-from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen, QPixmap, QPolygonF
+from PySide6.QtWidgets import QGraphicsItem
 
 FloatArray = NDArray[np.float64]
 _LIMIT = 2.0**24  # device pixels: keeps far-off points from overflowing Qt's fixed-point rasteriser
@@ -37,6 +38,15 @@ class _ViewItem(pg.GraphicsObject):
     def __init__(self) -> None:
         super().__init__()
         self._rect = QRectF(0, 0, 1, 1)
+        # Paint only what a partial repaint exposes (QGraphicsView passes the exposed rect).
+        self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemUsesExtendedStyleOption, True)
+
+    def exposed(self, opt: object) -> QRectF | None:
+        """The part of the item (view coordinates) a paint must cover, or None for all of it."""
+        rect = getattr(opt, "exposedRect", None)
+        if rect is None or rect.isEmpty():
+            return self.viewRect()
+        return QRectF(rect)
 
     def viewRangeChanged(self) -> None:
         """Follow the view: the item's bounds are what is visible."""
@@ -59,7 +69,7 @@ class _ViewItem(pg.GraphicsObject):
 
 
 class PixelCurve(_ViewItem):
-    """A polyline (or separate segments) in one colour.
+    """A polyline, or separate segments in one or two colours.
 
     Parameters
     ----------
@@ -72,67 +82,171 @@ class PixelCurve(_ViewItem):
         Draw a dashed line (the other package's overlay).
     pairs
         Treat points as pairs of segment ends (handle lines).
+    second_colour
+        With ``pairs``: the colour of segments in group 1 (see :meth:`setData`).
     """
 
     def __init__(
-        self, colour: QColor | str, width: int = 1, dash: bool = False, pairs: bool = False
+        self,
+        colour: QColor | str,
+        width: int = 1,
+        dash: bool = False,
+        pairs: bool = False,
+        second_colour: QColor | str | None = None,
     ) -> None:
         super().__init__()
         self._x: FloatArray = np.zeros(0)
         self._y: FloatArray = np.zeros(0)
+        self._group: NDArray[np.bool_] | None = None
         self._pairs = pairs
         self._width = width
         self._dash = dash
-        self.set_colour(colour)
+        self._pen = self._make_pen(colour)
+        self._pen2 = self._make_pen(second_colour if second_colour is not None else colour)
+        self._lines = pg.Qt.internals.PrimitiveArray(QLineF, 4)
 
-    def set_colour(self, colour: QColor | str) -> None:
-        """Change the line colour."""
+    def _make_pen(self, colour: QColor | str) -> QPen:
         pen = QPen(QColor(colour))
         pen.setCosmetic(True)
         pen.setWidthF(1.0)
         if self._dash:
             pen.setStyle(Qt.PenStyle.CustomDashLine)
             pen.setDashPattern([6.0, 4.0])
-        self._pen = pen
+        return pen
+
+    def set_colour(self, colour: QColor | str) -> None:
+        """Change the line colour."""
+        self._pen = self._make_pen(colour)
         self.update()
 
-    def setData(self, x: FloatArray, y: FloatArray) -> None:
-        """Points in view coordinates (sorted by x unless ``pairs``); NaN breaks the line."""
+    def setData(  # type: ignore[override]
+        self,
+        x: FloatArray,
+        y: FloatArray,
+        update: bool = True,
+        group: NDArray[np.bool_] | None = None,
+    ) -> None:
+        """Points in view coordinates (sorted by x unless ``pairs``); NaN breaks the line.
+
+        With ``update=False`` the caller repaints the part of the view that
+        changed.  ``group`` (pairs only, one flag per segment) draws flagged
+        segments in the second colour.
+        """
         self._x = np.asarray(x, dtype=np.float64)
         self._y = np.asarray(y, dtype=np.float64)
-        self.update()
+        self._group = None if group is None else np.repeat(np.asarray(group, dtype=bool), 2)
+        if update:
+            self.update()
 
     def data(self) -> tuple[FloatArray, FloatArray]:
         """The points drawn."""
         return self._x, self._y
 
-    def paint(self, p: QPainter, *args: object) -> None:
-        """Draw in device pixels."""
-        x, y = self._x, self._y
+    def paint(self, p: QPainter, opt: object = None, widget: object = None) -> None:
+        """Draw in device pixels (only the exposed part of the view)."""
+        x, y, group = self._x, self._y, self._group
         if x.size < 2:
             return
-        if not self._pairs:
-            rect = self.viewRect()
-            if rect is not None:
-                i0 = max(int(np.searchsorted(x, rect.left(), side="left")) - 1, 0)
-                i1 = min(int(np.searchsorted(x, rect.right(), side="right")) + 1, x.size)
+        rect = self.exposed(opt)
+        if rect is not None:
+            # A margin of a few device pixels keeps the decimation bins at the edge whole.
+            margin = 3.0 / max(abs(p.transform().m11()), 1e-300)
+            left, right = rect.left() - margin, rect.right() + margin
+            if not self._pairs:
+                i0 = max(int(np.searchsorted(x, left, side="left")) - 1, 0)
+                i1 = min(int(np.searchsorted(x, right, side="right")) + 1, x.size)
                 x, y = x[i0:i1], y[i0:i1]
-                if x.size < 2:
-                    return
+            else:
+                x0, x1 = x[0::2], x[1::2]
+                keep = np.repeat((np.maximum(x0, x1) >= left) & (np.minimum(x0, x1) <= right), 2)
+                x, y = x[keep], y[keep]
+                group = None if group is None else group[keep]
+            if x.size < 2:
+                return
         px, py = _to_device(p, x, y)
+        if not self._pairs:
+            px, py = decimate(px, py)
         p.save()
         p.resetTransform()
         p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        p.setPen(self._pen)
-        path = pg.arrayToQPath(px, py, connect="pairs" if self._pairs else "finite")
         offsets = ((0.0, 0.0), (0.7, 0.0), (0.0, 0.7)) if self._width >= 2 else ((0.0, 0.0),)
-        for dx, dy in offsets:
-            if dx or dy:
-                p.translate(dx, dy)
-            p.drawPath(path)
-            if dx or dy:
-                p.translate(-dx, -dy)
+        if self._pairs:
+            groups = [(self._pen, slice(None))]
+            if group is not None and np.any(group):
+                groups = [(self._pen, ~group), (self._pen2, group)]
+            for pen, pick in groups:
+                lines = _lines(px[pick], py[pick], self._lines)
+                p.setPen(pen)
+                for dx, dy in offsets:
+                    p.translate(dx, dy)
+                    p.drawLines(*lines.drawargs())
+                    p.translate(-dx, -dy)
+        else:
+            p.setPen(self._pen)
+            finite = np.isfinite(py)
+            if np.all(finite):
+                polyline = _polygon(px, py)
+                for dx, dy in offsets:
+                    p.translate(dx, dy)
+                    p.drawPolyline(polyline)
+                    p.translate(-dx, -dy)
+            else:
+                path = pg.arrayToQPath(px, py, connect="finite")
+                for dx, dy in offsets:
+                    p.translate(dx, dy)
+                    p.drawPath(path)
+                    p.translate(-dx, -dy)
         p.restore()
+
+
+def _polygon(px: FloatArray, py: FloatArray) -> QPolygonF:
+    """A QPolygonF filled from numpy (no per-point Python)."""
+    polygon = pg.functions.create_qpolygonf(px.size)
+    view = pg.functions.ndarray_from_qpolygonf(polygon)
+    view[:, 0] = px
+    view[:, 1] = py
+    return polygon
+
+
+def _lines(px: FloatArray, py: FloatArray, store: object) -> object:
+    """Segments from point pairs, in a reusable QLineF array."""
+    n = px.size // 2
+    store.resize(n)  # type: ignore[attr-defined]
+    m = store.ndarray()  # type: ignore[attr-defined]
+    m[:, 0] = px[0::2]
+    m[:, 1] = py[0::2]
+    m[:, 2] = px[1::2]
+    m[:, 3] = py[1::2]
+    return store
+
+
+def decimate(px: FloatArray, py: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Keep at most two points per device pixel column (its lowest and highest), in drawing order.
+
+    A dense polyline (a long curve zoomed out) draws the same envelope with
+    far fewer segments; spikes of one sample survive.  ``px`` must be sorted.
+    """
+    n = px.size
+    if n < 64:
+        return px, py
+    span = px[-1] - px[0]
+    if not np.isfinite(span) or n <= 2.5 * max(span, 1.0):
+        return px, py
+    bins = np.floor(px).astype(np.int64)
+    starts = np.concatenate([[0], np.flatnonzero(np.diff(bins)) + 1])
+    lo = np.fmin.reduceat(py, starts)
+    hi = np.fmax.reduceat(py, starts)
+    first = py[starts]
+    x = bins[starts].astype(np.float64) + 0.5
+    low_first = np.abs(first - lo) <= np.abs(first - hi)
+    out_y = np.empty(2 * starts.size)
+    out_y[0::2] = np.where(low_first, lo, hi)
+    out_y[1::2] = np.where(low_first, hi, lo)
+    out_x = np.repeat(x, 2)
+    # A bin whose samples are all NaN stays a gap.
+    gap = np.repeat(np.isnan(lo), 2)
+    out_y[gap] = np.nan
+    return out_x, out_y
 
 
 def _symbol_pixmap(symbol: str, size: int, fill: QColor, outline: QColor, dpr: float) -> QPixmap:
@@ -169,43 +283,90 @@ def _symbol_pixmap(symbol: str, size: int, fill: QColor, outline: QColor, dpr: f
 
 
 class Markers(_ViewItem):
-    """Markers of one style at points, drawn as pixmap fragments in one call.
+    """Markers at points, each in one of a few styles, drawn as pixmap fragments in one call.
 
     Parameters
     ----------
-    symbol
-        ``"s"`` square (Maya keys), ``"o"`` circle (Houdini keys, handles), ``"d"`` diamond.
-    size
-        Size in screen pixels.
-    fill, outline
-        Colours; a fully transparent fill draws a hollow marker.
+    styles
+        ``(symbol, size, fill, outline)`` per style: symbol ``"s"`` square (Maya
+        keys), ``"o"`` circle (Houdini keys, handles) or ``"d"`` diamond; size
+        in screen pixels; a fully transparent fill draws a hollow marker.
     """
 
-    def __init__(self, symbol: str, size: int, fill: QColor | str, outline: QColor | str) -> None:
+    def __init__(self, styles: list[tuple[str, int, QColor | str, QColor | str]]) -> None:
         super().__init__()
-        self._symbol = symbol
-        self._size = size
-        self._fill = QColor(fill)
-        self._outline = QColor(outline)
+        self._styles = [
+            (sym, size, QColor(fill), QColor(outline)) for sym, size, fill, outline in styles
+        ]
         self._pixmap: QPixmap | None = None
+        self._sources = np.zeros((len(styles), 4))
         self._dpr = 0.0
         self._x: FloatArray = np.zeros(0)
         self._y: FloatArray = np.zeros(0)
+        self._style: NDArray[np.intp] = np.zeros(0, np.intp)
         self._frags = pg.Qt.internals.PrimitiveArray(QPainter.PixmapFragment, 10)
+        self._reach = max(size for _, size, _, _ in styles) + 4
 
-    def setData(self, x: FloatArray, y: FloatArray) -> None:
-        """Marker positions in view coordinates."""
+    def setData(
+        self,
+        x: FloatArray,
+        y: FloatArray,
+        style: NDArray[np.intp] | None = None,
+        update: bool = True,
+    ) -> None:  # type: ignore[override]
+        """Marker positions in view coordinates and their style indices (``update=False``: the caller repaints)."""
         self._x = np.asarray(x, dtype=np.float64)
         self._y = np.asarray(y, dtype=np.float64)
-        self.update()
+        self._style = (
+            np.zeros(self._x.shape, np.intp) if style is None else np.asarray(style, dtype=np.intp)
+        )
+        if update:
+            self.update()
 
     def data(self) -> tuple[FloatArray, FloatArray]:
         """The positions drawn."""
         return self._x, self._y
 
+    def styles(self) -> NDArray[np.intp]:
+        """The style index of each position."""
+        return self._style
+
+    def _atlas(self, dpr: float) -> QPixmap:
+        pixmaps = [
+            _symbol_pixmap(sym, size, fill, outline, dpr)
+            for sym, size, fill, outline in self._styles
+        ]
+        width = sum(pm.width() for pm in pixmaps)
+        height = max(pm.height() for pm in pixmaps)
+        atlas = QPixmap(width, height)
+        atlas.fill(Qt.GlobalColor.transparent)
+        painter = QPainter(atlas)
+        left = 0
+        for i, pm in enumerate(pixmaps):
+            pm.setDevicePixelRatio(1.0)
+            painter.drawPixmap(left, 0, pm)
+            self._sources[i] = (left, 0, pm.width(), pm.height())
+            left += pm.width()
+        painter.end()
+        return atlas
+
     def paint(self, p: QPainter, opt: object = None, widget: object = None) -> None:
-        """Draw every marker with one drawPixmapFragments call."""
-        ok = np.isfinite(self._x) & np.isfinite(self._y)
+        """Draw every marker in the exposed part with one drawPixmapFragments call."""
+        x, y = self._x, self._y
+        if x.size == 0:
+            return
+        ok = np.isfinite(x) & np.isfinite(y)
+        rect = self.exposed(opt)
+        if rect is not None:
+            tr = p.transform()
+            mx = self._reach / max(abs(tr.m11()), 1e-300)
+            my = self._reach / max(abs(tr.m22()), 1e-300)
+            ok &= (
+                (x >= rect.left() - mx)
+                & (x <= rect.right() + mx)
+                & (y >= rect.top() - my)
+                & (y <= rect.bottom() + my)
+            )
         if not np.any(ok):
             return
         dpr = (
@@ -214,17 +375,16 @@ class Markers(_ViewItem):
             else 1.0
         )
         if self._pixmap is None or dpr != self._dpr:
-            self._pixmap = _symbol_pixmap(self._symbol, self._size, self._fill, self._outline, dpr)
+            self._pixmap = self._atlas(dpr)
             self._dpr = dpr
-        px, py = _to_device(p, self._x[ok], self._y[ok])
+        px, py = _to_device(p, x[ok], y[ok])
         p.save()
         p.resetTransform()
         self._frags.resize(px.size)
         frags = self._frags.ndarray()
-        side = float(self._pixmap.width())
         frags[:, 0] = px
         frags[:, 1] = py
-        frags[:, 2:6] = [0.0, 0.0, side, side]
+        frags[:, 2:6] = self._sources[self._style[ok]]
         frags[:, 6:10] = [1.0 / dpr, 1.0 / dpr, 0.0, 1.0]
         p.drawPixmapFragments(*self._frags.drawargs(), self._pixmap)
         p.restore()

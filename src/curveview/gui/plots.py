@@ -22,18 +22,18 @@ and Alt+right-drag zooms.
 """
 
 # Qt and pyqtgraph names (mouseDragEvent, sigRangeChanged...) are camelCase.
-# ruff: noqa: N802, N803, N815
+# ruff: noqa: N802, N803
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pyqtgraph as pg
 from numpy.typing import NDArray
-from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QPointF, QRect, QRectF, Qt
 from PySide6.QtGui import QColor, QPen
 from PySide6.QtWidgets import QGraphicsRectItem, QMenu, QWidget
 
@@ -157,6 +157,11 @@ class Geometry:
     handle_py: FloatArray
     handle_x: FloatArray  # drawn end, view coordinates
     handle_y: FloatArray
+    vm: ViewMap = field(default=ViewMap(0.0, 0.0, 1.0, -1.0))
+    selection: frozenset[int] = frozenset()
+    n_keys: int = 0
+    shown: NDArray[np.intp] = field(default_factory=lambda: np.zeros(0, np.intp))
+    selected_keys: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, bool))
 
 
 class HoudiniTimeAxis(pg.AxisItem):
@@ -230,9 +235,6 @@ class CurvePlot(pg.PlotWidget):
         The window's shared plot options.
     """
 
-    cursorMoved = Signal(float)
-    hoverFrame = Signal(float)
-
     def __init__(
         self,
         model: EditorModel,
@@ -275,34 +277,44 @@ class CurvePlot(pg.PlotWidget):
 
         self.overlay = PixelCurve(theme.colour(other, 150), width=1, dash=True)
         self.curve = PixelCurve(own, width=2)
-        self.lines_inactive = PixelCurve(theme.colour(theme.INACTIVE, 150), pairs=True)
-        self.lines_active = PixelCurve(theme.colour(own, 200), pairs=True)
-        self.handles_inactive = Markers(
-            "o", theme.HANDLE_SIZE - 2, theme.colour(theme.INACTIVE), "#222222"
+        # Handle lines: shaping handles in the package colour, the others (step, linear spans) grey.
+        self.lines = PixelCurve(
+            theme.colour(own, 200), pairs=True, second_colour=theme.colour(theme.INACTIVE, 150)
         )
-        self.handles_active = Markers("o", theme.HANDLE_SIZE, own, "#101010")
-        self.handles_long = Markers("o", theme.HANDLE_SIZE, QColor(0, 0, 0, 0), own)
+        self.handles = Markers(
+            [
+                ("o", theme.HANDLE_SIZE, own, "#101010"),  # 0: a handle that shapes the curve
+                (
+                    "o",
+                    theme.HANDLE_SIZE,
+                    QColor(0, 0, 0, 0),
+                    own,
+                ),  # 1: ... drawn lengthened to be grabbable
+                (
+                    "o",
+                    theme.HANDLE_SIZE - 2,
+                    theme.colour(theme.INACTIVE),
+                    "#222222",
+                ),  # 2: shapes nothing
+            ]
+        )
         symbol = "s" if package == MAYA else "o"
-        self.keys = Markers(symbol, theme.KEY_SIZE, theme.KEY, "#101010")
-        self.keys_selected = Markers(symbol, theme.KEY_SIZE + 1, theme.SELECT, "#101010")
-        self.untied = Markers("d", theme.KEY_SIZE - 2, QColor(0, 0, 0, 0), theme.KEY)
+        self.keys = Markers(
+            [
+                (symbol, theme.KEY_SIZE, theme.KEY, "#101010"),  # 0: a key
+                (symbol, theme.KEY_SIZE + 1, theme.SELECT, "#101010"),  # 1: a selected key
+                (
+                    "d",
+                    theme.KEY_SIZE - 2,
+                    QColor(0, 0, 0, 0),
+                    theme.KEY,
+                ),  # 2: an untied key's entering value
+            ]
+        )
         self.cursor = pg.InfiniteLine(
             angle=90, movable=False, pen=pg.mkPen(theme.CURSOR, width=1, style=Qt.PenStyle.DashLine)
         )
-        for z, it in enumerate(
-            (
-                self.overlay,
-                self.curve,
-                self.lines_inactive,
-                self.lines_active,
-                self.handles_inactive,
-                self.handles_active,
-                self.handles_long,
-                self.untied,
-                self.keys,
-                self.keys_selected,
-            )
-        ):
+        for z, it in enumerate((self.overlay, self.curve, self.lines, self.handles, self.keys)):
             it.setZValue(10 + z)
             self.addItem(it, ignoreBounds=True)
         self.cursor.setZValue(5)
@@ -318,56 +330,102 @@ class CurvePlot(pg.PlotWidget):
         self._drag: dict[str, object] | None = None
         self.vb.sigRangeChanged.connect(self._range_changed)
         self.setMouseTracking(True)
-        self.scene().sigMouseMoved.connect(self._mouse_moved)
+        _skip_hover_while_dragging(self.scene())
 
     # -- drawing ------------------------------------------------------------------------
 
-    def redraw_curves(self) -> None:
+    def redraw_curves(self, update: bool = True) -> None:
         """Draw both packages' curves from the sampler."""
         s = self.sampler
         own, other = (s.maya, s.houdini) if self.package == MAYA else (s.houdini, s.maya)
-        self.curve.setData(s.x, own)
-        self.overlay.setData(s.x, other)
+        self.curve.setData(s.x, own, update)
+        self.overlay.setData(s.x, other, update)
 
-    def redraw_keys(self) -> None:
-        """Draw keys and handles from the model (in screen pixels for the current view)."""
-        geo = self.geometry()
-        self._geometry = geo
-        if geo is None:
-            for it in (
-                self.keys,
-                self.keys_selected,
-                self.untied,
-                self.handles_active,
-                self.handles_inactive,
-                self.handles_long,
-            ):
-                it.setData(np.zeros(0), np.zeros(0))
-            self.lines_active.setData(np.zeros(0), np.zeros(0))
-            self.lines_inactive.setData(np.zeros(0), np.zeros(0))
-            return
-        sel = np.isin(
-            geo.keys,
-            np.fromiter(self.model.selection, dtype=np.intp, count=len(self.model.selection)),
-        )
-        self.keys.setData(geo.key_x[~sel], geo.key_y[~sel])
-        self.keys_selected.setData(geo.key_x[sel], geo.key_y[sel])
+    def redraw_keys(self, changed: tuple[int, int] | None = None, update: bool = True) -> None:
+        """Draw keys and handles from the model (in screen pixels for the current view).
+
+        With ``changed`` (a key range an edit reached) only those keys' screen
+        positions are computed again, as long as the view and selection are the same.
+        """
+        geo = self._geometry
         state = self.model.state()
-        if self.package != MAYA and state is not None:
-            untied = state.h_in_values[geo.keys] != state.h_values[geo.keys]
-            self.untied.setData(geo.key_x[untied], state.h_in_values[geo.keys][untied])
+        if (
+            changed is not None
+            and geo is not None
+            and state is not None
+            and self._geometry_valid(geo, state)
+        ):
+            geo = self._update_geometry(geo, state, changed)
         else:
-            self.untied.setData(np.zeros(0), np.zeros(0))
+            geo = self.geometry()
+        self._geometry = geo
+        empty = np.zeros(0)
+        if geo is None:
+            for it in (self.keys, self.handles, self.lines):
+                it.setData(empty, empty, update=update)
+            return
+        style = geo.selected_keys.astype(np.intp)
+        x, y = geo.key_x, geo.key_y
+        if self.package != MAYA and state is not None:
+            in_values = state.h_in_values[geo.keys]
+            untied = in_values != state.h_values[geo.keys]
+            if np.any(untied):
+                x = np.concatenate([x[untied], x])
+                y = np.concatenate([in_values[untied], y])
+                style = np.concatenate([np.full(int(untied.sum()), 2, np.intp), style])
+        self.keys.setData(x, y, style, update=update)
         act = geo.handle_active
-        long_ = geo.handle_lengthened
-        self.handles_active.setData(geo.handle_x[act & ~long_], geo.handle_y[act & ~long_])
-        self.handles_long.setData(geo.handle_x[act & long_], geo.handle_y[act & long_])
-        self.handles_inactive.setData(geo.handle_x[~act], geo.handle_y[~act])
-        self.lines_active.setData(
-            *_pairs(geo.anchor_x[act], geo.anchor_y[act], geo.handle_x[act], geo.handle_y[act])
+        handle_style = np.where(act, np.where(geo.handle_lengthened, 1, 0), 2)
+        self.handles.setData(geo.handle_x, geo.handle_y, handle_style, update=update)
+        self.lines.setData(
+            *_pairs(geo.anchor_x, geo.anchor_y, geo.handle_x, geo.handle_y),
+            update=update,
+            group=~act,
         )
-        self.lines_inactive.setData(
-            *_pairs(geo.anchor_x[~act], geo.anchor_y[~act], geo.handle_x[~act], geo.handle_y[~act])
+
+    def apply_edit(self, dirty: tuple[int, int] | None) -> None:
+        """Redraw after an edit of keys reaching ``dirty`` (None: everything), repainting only that part.
+
+        The repainted strip of the view spans the frames the edit reaches and
+        the old and new positions of those keys and their handles.
+        """
+        state = self.model.state()
+        old = self._geometry
+        if dirty is None or state is None or old is None or not self._geometry_valid(old, state):
+            self.redraw_curves()
+            self.redraw_keys()
+            return
+        a, b = dirty
+        n = state.n_keys
+        self.redraw_curves(update=False)
+        self.redraw_keys(dirty, update=False)
+        new = self._geometry
+        assert new is not None
+        vm = new.vm
+        xs = []
+        if a <= 0:
+            xs.append(-math.inf)
+        else:
+            xs.append(float(vm.to_scene(state.frames[a : a + 1], np.zeros(1))[0][0]))
+        if b >= n - 1:
+            xs.append(math.inf)
+        else:
+            xs.append(float(vm.to_scene(state.frames[b : b + 1], np.zeros(1))[0][0]))
+        for geo in (old, new):
+            k = (geo.keys >= a) & (geo.keys <= b)
+            h = (geo.handle_key >= a) & (geo.handle_key <= b)
+            xs.extend(geo.key_px[k].tolist())
+            xs.extend(geo.handle_px[h].tolist())
+        if state.folds_time:
+            xs.extend([-math.inf, math.inf])
+        pad = theme.KEY_SIZE + 4
+        width = self.viewport().width()
+        x0 = max(min(xs) - pad, 0.0) if math.isfinite(min(xs)) else 0.0
+        x1 = min(max(xs) + pad, float(width)) if math.isfinite(max(xs)) else float(width)
+        top_left = self.mapFromScene(QPointF(x0, 0.0))
+        bottom_right = self.mapFromScene(QPointF(x1, 0.0))
+        self.viewport().update(
+            QRect(top_left.x(), 0, bottom_right.x() - top_left.x() + 1, self.viewport().height())
         )
 
     def set_cursor(self, frame: float) -> None:
@@ -408,7 +466,7 @@ class CurvePlot(pg.PlotWidget):
             geo_h = self._handles(state, shown, vm)
         else:
             e = np.zeros(0)
-            geo_h = (
+            geo_h = (  # type: ignore[assignment]
                 np.zeros(0, np.intp),
                 np.zeros(0, np.int8),
                 np.zeros(0, bool),
@@ -420,7 +478,72 @@ class CurvePlot(pg.PlotWidget):
                 e,
                 e,
             )
-        return Geometry(keys, key_x, key_y, key_px, key_py, *geo_h)
+        selection = self.model.selection
+        selected = np.isin(keys, np.fromiter(selection, dtype=np.intp, count=len(selection)))
+        return Geometry(
+            keys,
+            key_x,
+            key_y,
+            key_px,
+            key_py,
+            *geo_h,
+            vm=vm,
+            selection=selection,
+            n_keys=state.n_keys,
+            shown=shown,
+            selected_keys=selected,
+        )
+
+    def _geometry_valid(self, geo: Geometry, state: CurveState) -> bool:
+        """Whether cached screen positions still hold (same view, selection and key count)."""
+        return (
+            geo.n_keys == state.n_keys
+            and geo.selection == self.model.selection
+            and geo.vm == ViewMap.of(self.vb)
+        )
+
+    def _update_geometry(
+        self, geo: Geometry, state: CurveState, changed: tuple[int, int]
+    ) -> Geometry:
+        """Recompute the screen positions of keys ``changed`` and their handles only (a new Geometry)."""
+        geo = replace(geo)
+        a, b = changed
+        vm = geo.vm
+        if geo.keys.size:
+            i0 = int(geo.keys[0])
+            lo, hi = max(a, i0), min(b, int(geo.keys[-1]))
+            if hi >= lo:
+                rows = slice(lo - i0, hi - i0 + 1)
+                geo.key_x = geo.key_x.copy()
+                geo.key_y = geo.key_y.copy()
+                geo.key_px = geo.key_px.copy()
+                geo.key_py = geo.key_py.copy()
+                geo.key_x[rows] = state.frames[lo : hi + 1]
+                geo.key_y[rows] = self.key_values(state)[lo : hi + 1]
+                geo.key_px[rows], geo.key_py[rows] = vm.to_scene(geo.key_x[rows], geo.key_y[rows])
+        shown = geo.shown
+        pick = np.flatnonzero((shown >= a) & (shown <= b))
+        if pick.size:
+            fresh = self._handles(state, shown[pick], vm)
+            m = shown.size
+            rows = np.concatenate([pick, pick + m])
+            names = (
+                "handle_key",
+                "handle_side",
+                "handle_active",
+                "handle_lengthened",
+                "anchor_x",
+                "anchor_y",
+                "handle_px",
+                "handle_py",
+                "handle_x",
+                "handle_y",
+            )
+            for name, values in zip(names, fresh, strict=True):
+                array = getattr(geo, name).copy()
+                array[rows] = values
+                setattr(geo, name, array)
+        return geo
 
     def _handle_keys(self, keys: NDArray[np.intp], key_px: FloatArray) -> NDArray[np.intp]:
         mode = self.options.handles
@@ -440,14 +563,14 @@ class CurvePlot(pg.PlotWidget):
     def _handles(self, state: CurveState, keys: NDArray[np.intp], vm: ViewMap) -> tuple:
         fps = state.fps
         frames = state.frames[keys]
-        m_in, m_out, h_in, h_out = state.handle_active()
+        m_in, m_out, h_in, h_out = state.handle_active(keys)
         if self.package == MAYA:
             in_t = np.radians(state.maya_in_angle[keys])
             out_t = np.radians(state.maya_out_angle[keys])
             dirs = (-np.cos(in_t), -np.sin(in_t), np.cos(out_t), np.sin(out_t))
             lengths = (state.maya_in_weight[keys], state.maya_out_weight[keys])
             anchors = (state.maya_values[keys], state.maya_values[keys])
-            active = (m_in[keys], m_out[keys])
+            active = (m_in, m_out)
         else:
             si, so = state.h_in_slope[keys], state.h_out_slope[keys]
             ni, no = np.sqrt(1.0 + si**2), np.sqrt(1.0 + so**2)
@@ -457,7 +580,7 @@ class CurvePlot(pg.PlotWidget):
             dirs = (-fps / di, -si / di, fps / do, so / do)
             lengths = (state.h_in_accel[keys] / ni * di, state.h_out_accel[keys] / no * do)
             anchors = (state.h_in_values[keys], state.h_values[keys])
-            active = (h_in[keys], h_out[keys])
+            active = (h_in, h_out)
         out: list[list[FloatArray]] = [[] for _ in range(10)]
         for side in (0, 1):
             ux, uy = dirs[2 * side], dirs[2 * side + 1]
@@ -734,10 +857,17 @@ class CurvePlot(pg.PlotWidget):
         dy = my * scale / vm.sy
         self.model.set_handle(self.package, hit.index, hit.side, dx, dy, unify=bool(drag["smooth"]))
 
-    def _mouse_moved(self, scene_pos: QPointF) -> None:
-        if self.vb.sceneBoundingRect().contains(scene_pos):
-            x, _ = ViewMap.of(self.vb).to_view(scene_pos.x(), scene_pos.y())
-            self.hoverFrame.emit(x)
+
+def _skip_hover_while_dragging(scene: pg.GraphicsScene) -> None:
+    """Nothing in a plot reacts to hover while a button is down: skip pyqtgraph's per-move item search."""
+    original = scene.sendHoverEvents
+
+    def send(ev: object, exitOnly: bool = False) -> None:
+        if not exitOnly and ev.buttons():  # type: ignore[attr-defined]
+            return
+        original(ev, exitOnly)
+
+    scene.sendHoverEvents = send
 
 
 def _pairs(

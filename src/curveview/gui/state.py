@@ -301,31 +301,34 @@ class CurveState:
         return in_dx, in_dy, out_dx, out_dy
 
     def handle_active(
-        self,
+        self, keys: NDArray[np.intp] | None = None
     ) -> tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]]:
-        """Which handles shape the curve: ``maya_in, maya_out, houdini_in, houdini_out``.
+        """Which handles shape the curve: ``maya_in, maya_out, houdini_in, houdini_out`` for ``keys`` (all by default).
 
         A handle shapes nothing on a step, stepnext or linear span (or a
         constant()/linear() segment).  End keys' outer handles only matter for
         linear infinity / slope extrapolation.
         """
         n = self.n_keys
-        curve_span = self.maya_kinds == SPAN_CURVE
-        m_in = np.zeros(n, dtype=bool)
-        m_out = np.zeros(n, dtype=bool)
-        m_in[1:] = curve_span
-        m_out[:-1] = curve_span
-        if n:
-            m_in[0] = self.maya.pre_infinity == "linear"
-            m_out[-1] = self.maya.post_infinity == "linear"
-        shaped = np.array([f in ("bezier", "cubic") for f in self.h_functions], dtype=bool)
-        h_in = np.zeros(n, dtype=bool)
-        h_out = np.zeros(n, dtype=bool)
-        h_in[1:] = shaped
-        h_out[:-1] = shaped
-        if n:
-            h_in[0] = self.houdini.before == "slope"
-            h_out[-1] = self.houdini.after == "slope"
+        k = np.arange(n, dtype=np.intp) if keys is None else np.asarray(keys, dtype=np.intp)
+        if n < 2:
+            z = np.zeros(k.shape, dtype=bool)
+            return z, z.copy(), z.copy(), z.copy()
+        before = np.clip(k - 1, 0, n - 2)
+        after = np.clip(k, 0, n - 2)
+        first, last = k == 0, k == n - 1
+        curve = self.maya_kinds == SPAN_CURVE
+        m_in = np.where(first, self.maya.pre_infinity == "linear", curve[before])
+        m_out = np.where(last, self.maya.post_infinity == "linear", curve[after])
+        functions = self.h_functions
+        shaped_before = np.array(
+            [functions[i] in ("bezier", "cubic") for i in before.tolist()], dtype=bool
+        )
+        shaped_after = np.array(
+            [functions[i] in ("bezier", "cubic") for i in after.tolist()], dtype=bool
+        )
+        h_in = np.where(first, self.houdini.before == "slope", shaped_before)
+        h_out = np.where(last, self.houdini.after == "slope", shaped_after)
         return m_in, m_out, h_in, h_out
 
     def jump_frames(self, lo: int = 0, hi: int | None = None) -> FloatArray:

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QPointF, Qt, Signal
+from PySide6.QtCore import QPointF, QRect, Qt, Signal
 from PySide6.QtGui import QCursor
 from PySide6.QtWidgets import QLabel, QToolTip, QVBoxLayout, QWidget
 
@@ -98,23 +98,55 @@ class DifferenceStrip(QWidget):
         self.plot.scene().sigMouseMoved.connect(self._hover)
         self.shaded: list[tuple[float, float]] = []
         self._top = 1.0
+        self._provisional = False
 
     # -- drawing ------------------------------------------------------------------------
 
-    def redraw(self) -> None:
-        """Draw the difference from the sampler and fit the value axis to the visible part."""
+    def redraw(self, update: bool = True) -> bool:
+        """Draw the difference from the sampler and fit the value axis to the visible part.
+
+        Returns True when the value axis changed (the whole strip repaints then).
+        """
         s = self.sampler
         diff = s.difference
-        self.line.setData(s.x, diff)
+        self.line.setData(s.x, diff, update)
         rect = self.vb.viewRect()
-        visible = (s.x >= rect.left()) & (s.x <= rect.right()) & np.isfinite(diff)
-        top = float(np.max(diff[visible])) if np.any(visible) else 0.0
+        i0 = int(np.searchsorted(s.x, rect.left()))
+        i1 = int(np.searchsorted(s.x, rect.right(), side="right"))
+        visible = diff[i0:i1]
+        top = float(np.nanmax(visible)) if visible.size and np.any(np.isfinite(visible)) else 0.0
         top = max(top * 1.15, MIN_TOP)
-        if not math.isclose(top, self._top, rel_tol=0.02):
+        rescaled = not math.isclose(top, self._top, rel_tol=0.02)
+        if rescaled:
             self._top = top
             self.vb.setYRange(0.0, top, padding=0.0)
-        if not self.model.state() or not self.model.state().report_ready:
+        state = self.model.state()
+        if state is None or not state.report_ready:
             self._header_provisional(diff)
+        return rescaled
+
+    def apply_edit(self, dirty: tuple[int, int]) -> None:
+        """Redraw after a local edit, repainting only the frames it reaches (unless the scale changes)."""
+        state = self.model.state()
+        if state is None or state.folds_time:
+            self.redraw()
+            return
+        if self.redraw(update=False):
+            self.line.update()
+            return
+        a, b = dirty
+        n = state.n_keys
+        vb = self.vb
+        x0 = vb.mapViewToScene(QPointF(float(state.frames[a]), 0.0)).x() if a > 0 else 0.0
+        x1 = (
+            vb.mapViewToScene(QPointF(float(state.frames[b]), 0.0)).x()
+            if b < n - 1
+            else float(self.plot.width())
+        )
+        view = self.plot
+        left = view.mapFromScene(QPointF(min(x0, x1) - 3, 0.0)).x()
+        right = view.mapFromScene(QPointF(max(x0, x1) + 3, 0.0)).x()
+        view.viewport().update(QRect(left, 0, right - left + 1, view.viewport().height()))
 
     def redraw_report(self) -> None:
         """Shading, the largest difference and the reconstructed notes, from the comparison report."""
@@ -125,6 +157,7 @@ class DifferenceStrip(QWidget):
             self.shaded = []
             return
         report = state.report
+        self._provisional = False
         shaded = [
             (s.start_frame, s.end_frame)
             for s in report.segments
@@ -151,9 +184,12 @@ class DifferenceStrip(QWidget):
         self.header.setText("  ·  ".join(parts))
 
     def _header_provisional(self, diff: np.ndarray) -> None:
+        if self._provisional:
+            return  # written once per edit burst; the report replaces it when the edits pause
         finite = np.isfinite(diff)
         if not np.any(finite):
             return
+        self._provisional = True
         i = int(np.argmax(np.where(finite, diff, -1.0)))
         self.header.setText(
             f'<span style="color:{theme.DIFF}">largest |Maya − Houdini| ≈ <b>{diff[i]:.4g}</b> at frame '

@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
 from PySide6.QtCore import (
     QAbstractTableModel,
     QItemSelection,
@@ -25,12 +26,14 @@ from PySide6.QtCore import (
     Qt,
     Signal,
 )
-from PySide6.QtGui import QColor, QFont
+from PySide6.QtGui import QColor, QFont, QPainter
 from PySide6.QtWidgets import (
     QAbstractItemView,
     QComboBox,
     QHeaderView,
+    QStyle,
     QStyledItemDelegate,
+    QStyleOptionViewItem,
     QTableView,
     QWidget,
 )
@@ -63,6 +66,66 @@ COLUMNS: tuple[tuple[str, str, str], ...] = (
 FIELDS = tuple(c[0] for c in COLUMNS)
 _ITALIC = QFont()
 _ITALIC.setItalic(True)
+_GREY = QColor("#8C8C8C")
+_DISPLAY = int(Qt.ItemDataRole.DisplayRole)
+_EDIT = int(Qt.ItemDataRole.EditRole)
+_ALIGN = int(Qt.ItemDataRole.TextAlignmentRole)
+_FOREGROUND = int(Qt.ItemDataRole.ForegroundRole)
+_FONT = int(Qt.ItemDataRole.FontRole)
+_TOOLTIP = int(Qt.ItemDataRole.ToolTipRole)
+_DISPLAY_ROLES = [Qt.ItemDataRole.DisplayRole]
+_LEFT = int(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter)
+_RIGHT = int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+_LEFT_FLAG = Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter
+_RIGHT_FLAG = Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter
+_SELECTED = int(QStyle.StateFlag.State_Selected.value)
+_FOCUS = int(QStyle.StateFlag.State_HasFocus.value)
+_ALTERNATE = int(QStyleOptionViewItem.ViewItemFeature.Alternate.value)
+_FOCUS_COLOUR = QColor(theme.SELECT)
+_FLAGS = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEditable
+_TEXT_COLUMNS = frozenset(
+    i for i, c in enumerate(COLUMNS) if c[0] in ("in_type", "out_type", "function")
+)
+_ROW_ARRAYS = (
+    "frames",
+    "maya_values",
+    "maya_in_angle",
+    "maya_in_weight",
+    "maya_out_angle",
+    "maya_out_weight",
+    "h_values",
+    "h_in_values",
+    "h_in_slope",
+    "h_out_slope",
+    "h_in_accel",
+    "h_out_accel",
+)
+
+
+def changed_rows(old: CurveState, new: CurveState, a: int, b: int) -> list[tuple[int, int]]:
+    """Runs ``(lo, hi)`` of rows in ``a..b`` whose shown numbers or types differ between two states."""
+    changed = np.zeros(b - a + 1, dtype=bool)
+    for name in _ROW_ARRAYS:
+        x, y = getattr(old, name)[a : b + 1], getattr(new, name)[a : b + 1]
+        changed |= ~((x == y) | (np.isnan(x) & np.isnan(y)))
+    for i in range(a, b + 1):
+        if not changed[i - a] and (
+            old.maya.keys[i] != new.maya.keys[i] or old.houdini.keys[i] != new.houdini.keys[i]
+        ):
+            changed[i - a] = True
+    # A key's accel ratios depend on its neighbours' frames.
+    moved = old.frames[a : b + 1] != new.frames[a : b + 1]
+    changed[1:] |= moved[:-1]
+    changed[:-1] |= moved[1:]
+    rows = np.flatnonzero(changed) + a
+    runs: list[tuple[int, int]] = []
+    for r in rows.tolist():
+        if runs and r == runs[-1][1] + 1:
+            runs[-1] = (runs[-1][0], r)
+        else:
+            runs.append((r, r))
+    return runs
+
 
 _ROOT = QModelIndex()  # the invisible root, as Qt's default parent
 
@@ -90,22 +153,51 @@ class KeyTableModel(QAbstractTableModel):
         model.documentReset.connect(self._reset)
         model.curveChanged.connect(self._curve_changed)
         model.optionsChanged.connect(self._reset)
+        self._shown: CurveState | None = model.state()  # the state last shown, to find changed rows
+        # Rendered cells of rows of ``_shown`` (text, greyed), made on first paint of a row.
+        self._rows: dict[int, tuple[tuple[str, bool], ...]] = {}
 
     def _reset(self, *args: object) -> None:
         self.beginResetModel()
+        self._shown = self.model.state()
+        self._rows = {}
         self.endResetModel()
+
+    def _row(self, row: int) -> tuple[tuple[str, bool], ...]:
+        cells = self._rows.get(row)
+        state = self._shown
+        if cells is None and state is not None:
+            cells = tuple(
+                (cell_text(state, row, f), _derived_or_unused(state, row, f)) for f in FIELDS
+            )
+            self._rows[row] = cells
+        return cells or ()
 
     def _curve_changed(self, index: int, dirty: object) -> None:
         if index != self.model.current:
             return
         state = self.model.state()
-        if dirty is None or state is None or self.rowCount() != state.n_keys:
+        shown = self._shown
+        if dirty is None or state is None or shown is None or shown.n_keys != state.n_keys:
             self._reset()
             return
         a, b = dirty  # type: ignore[misc]
-        self.dataChanged.emit(
-            self.index(a, 0), self.index(b, len(COLUMNS) - 1), [Qt.ItemDataRole.DisplayRole]
-        )
+        self._shown = state
+        # Repaint only the rows whose numbers changed (a handle drag changes one row).
+        runs = changed_rows(shown, state, a, b)
+        last = len(COLUMNS) - 1
+        for lo, hi in runs:
+            for r in range(lo, hi + 1):
+                before = self._rows.pop(r, None)
+                if before is None:
+                    self.dataChanged.emit(self.index(r, 0), self.index(r, last), _DISPLAY_ROLES)
+                    continue
+                after = self._row(r)
+                cols = [c for c in range(len(COLUMNS)) if before[c] != after[c]]
+                if cols:  # only the cells whose text changed
+                    self.dataChanged.emit(
+                        self.index(r, cols[0]), self.index(r, cols[-1]), _DISPLAY_ROLES
+                    )
 
     def rowCount(self, parent: QModelIndex | QPersistentModelIndex = _ROOT) -> int:
         """One row per key."""
@@ -137,34 +229,31 @@ class KeyTableModel(QAbstractTableModel):
 
     def flags(self, index: QModelIndex | QPersistentModelIndex) -> Qt.ItemFlag:
         """Every cell is editable: refused entries say why."""
-        return Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEditable
+        return _FLAGS
 
     def data(
         self, index: QModelIndex | QPersistentModelIndex, role: int = Qt.ItemDataRole.DisplayRole
     ) -> Any:
         """Numbers as the state holds them (six digits shown, full precision when editing)."""
+        role = int(role)
+        if role == _DISPLAY:
+            return self._row(index.row())[index.column()][0]
+        if role == _ALIGN:
+            return _LEFT if index.column() in _TEXT_COLUMNS else _RIGHT
+        if role == _FOREGROUND:
+            return _GREY if self._row(index.row())[index.column()][1] else None
+        if role == _FONT:
+            return _ITALIC if self._row(index.row())[index.column()][1] else None
         state = self.model.state()
-        if state is None or not index.isValid():
+        if state is None or role not in (_EDIT, _TOOLTIP):
             return None
         row, field = index.row(), FIELDS[index.column()]
-        if role == Qt.ItemDataRole.DisplayRole:
-            return cell_text(state, row, field)
-        if role == Qt.ItemDataRole.EditRole:
+        if role == _EDIT:
             value = cell_value(state, row, field)
             if isinstance(value, float):
                 return "" if math.isnan(value) else repr(value)
             return value
-        if role == Qt.ItemDataRole.TextAlignmentRole:
-            if field in ("in_type", "out_type", "function"):
-                return int(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter)
-            return int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-        if role == Qt.ItemDataRole.ForegroundRole:
-            if _derived_or_unused(state, row, field):
-                return QColor("#8C8C8C")
-            return None
-        if role == Qt.ItemDataRole.FontRole:
-            return _ITALIC if _derived_or_unused(state, row, field) else None
-        if role == Qt.ItemDataRole.ToolTipRole:
+        if role == _TOOLTIP:
             return cell_tooltip(state, row, field)
         return None
 
@@ -285,6 +374,49 @@ class TypeDelegate(QStyledItemDelegate):
     def __init__(self, model: EditorModel, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.model = model
+        self._colours: tuple[Any, Any, QColor, QColor] | None = None
+
+    def paint(
+        self,
+        painter: QPainter,
+        option: QStyleOptionViewItem,
+        index: QModelIndex | QPersistentModelIndex,
+    ) -> None:
+        """Paint a cell from the table model's rendered row (no per-role data() calls: a row repaints fast)."""
+        model = index.model()
+        if not isinstance(model, KeyTableModel):
+            super().paint(painter, option, index)
+            return
+        column = index.column()
+        text, grey = model._row(index.row())[column]
+        rect = option.rect
+        state = int(option.state.value)
+        if self._colours is None:
+            palette = option.palette
+            self._colours = (
+                palette.highlight(),
+                palette.alternateBase(),
+                palette.highlightedText().color(),
+                palette.text().color(),
+            )
+        highlight, alternate, selected_text, normal_text = self._colours
+        selected = state & _SELECTED
+        if selected:
+            painter.fillRect(rect, highlight)
+        elif int(option.features.value) & _ALTERNATE:
+            painter.fillRect(rect, alternate)
+        if grey:
+            painter.setPen(_GREY)
+            painter.setFont(_ITALIC)
+        else:
+            painter.setPen(selected_text if selected else normal_text)
+            painter.setFont(option.font)
+        painter.drawText(
+            rect.adjusted(5, 0, -5, 0), _LEFT_FLAG if column in _TEXT_COLUMNS else _RIGHT_FLAG, text
+        )
+        if state & _FOCUS:
+            painter.setPen(_FOCUS_COLOUR)
+            painter.drawRect(rect.adjusted(0, 0, -1, -1))
 
     def createEditor(
         self, parent: QWidget, option: Any, index: QModelIndex | QPersistentModelIndex

@@ -577,10 +577,15 @@ class MainWindow(QMainWindow):
         if index != self.model.current:
             return
         self.sampler.set_state(self.model.state(), dirty)  # type: ignore[arg-type]
-        self._redraw()
         if dirty is None:
+            self._redraw()
             self._sync_controls()
-        self.strip.set_cursor(self.cursor_frame)
+            self.strip.set_cursor(self.cursor_frame)
+            return
+        # A local edit: repaint only the part of each view it reaches; the cursor readout waits for idle.
+        self.maya_plot.apply_edit(dirty)  # type: ignore[arg-type]
+        self.houdini_plot.apply_edit(dirty)  # type: ignore[arg-type]
+        self.strip.apply_edit(dirty)  # type: ignore[arg-type]
 
     def _selection_changed(self) -> None:
         self.maya_plot.redraw_keys()
@@ -596,6 +601,8 @@ class MainWindow(QMainWindow):
         if self.sampler.infinity_stale:
             self.sampler.refresh_infinity()
             self._redraw()
+        self.strip.set_cursor(self.cursor_frame)
+        self._update_info()
 
     def _redraw(self) -> None:
         for plot in (self.maya_plot, self.houdini_plot):

@@ -1,0 +1,133 @@
+"""Drag latency of the window: mouse-move event on a handle -> both plots, the strip and the table row updated.
+
+Offscreen (``QT_QPA_PLATFORM=offscreen``), a 2,000-key weighted Maya curve
+(fixed and auto tangents), the window at 1600 x 1000.  A real press on a
+key's out-handle, then many real mouse-move events to the plot's viewport.
+Each timing runs from sending the move event until the event loop has
+delivered every paint it caused (both plots, the strip, the table), i.e. the
+model edit, the conversion to Houdini, the re-evaluation of the frames the
+edit reaches, the redraws and the painting.  After each move it checks that
+the table row shows the new numbers (outside the timing).
+
+Views: the whole curve in view (2,000 keys, handles of the selected key), and
+zoomed in on ~40 keys (every visible key's handles).  Targets (issue "The
+window"): median <= 8 ms, p95 <= 16 ms.
+
+Run: ``QT_QPA_PLATFORM=offscreen python benchmarks/bench_gui.py``
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import statistics
+import sys
+import time
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QMouseEvent
+from PySide6.QtWidgets import QApplication
+
+import curveview as cv
+from curveview.gui.app import application
+from curveview.gui.table import column_of
+from curveview.gui.window import MainWindow
+
+N_KEYS = 2000
+MOVES = 300
+
+
+def make_curve(seed: int = 11) -> cv.MayaCurve:
+    """A weighted 2,000-key curve: most keys fixed, every fifth one auto."""
+    rng = np.random.default_rng(seed)
+    frames = np.cumsum(rng.integers(2, 8, N_KEYS)).astype(float)
+    values = np.cumsum(rng.normal(0, 2, N_KEYS))
+    keys = []
+    for i, (frame, value) in enumerate(zip(frames, values, strict=True)):
+        if i % 5 == 4:
+            keys.append(cv.MayaKey(float(frame), float(value), "auto", "auto"))
+        else:
+            a_in, a_out = rng.uniform(-50, 50, 2)
+            w_in, w_out = rng.uniform(0.5, 2.0, 2)
+            keys.append(
+                cv.MayaKey(float(frame), float(value), "fixed", "fixed", float(a_in), float(w_in), float(a_out), float(w_out))
+            )
+    return cv.MayaCurve(keys, fps=24.0, weighted=True, name="bench.2000keys")
+
+
+def send(widget: object, kind: QEvent.Type, pos: QPoint, button: Qt.MouseButton, buttons: Qt.MouseButton) -> None:
+    event = QMouseEvent(kind, QPointF(pos), QPointF(widget.mapToGlobal(pos)), button, buttons, Qt.KeyboardModifier.NoModifier)  # type: ignore[attr-defined]
+    QApplication.sendEvent(widget, event)
+
+
+def run_drag(window: MainWindow, key: int, label: str) -> tuple[float, float]:
+    """Drag key ``key``'s out-handle in a small circle; returns (median, p95) in ms."""
+    app = QApplication.instance()
+    plot = window.maya_plot
+    window.model.set_selection({key})
+    app.processEvents()
+    handle = plot.handle_scene_pos(key, "out")
+    assert handle is not None, "the handle must be on screen"
+    start = plot.mapFromScene(handle)
+    viewport = plot.viewport()
+    left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
+    send(viewport, QEvent.Type.MouseMove, start, none, none)
+    send(viewport, QEvent.Type.MouseButtonPress, start, left, left)
+    send(viewport, QEvent.Type.MouseMove, start + QPoint(6, 0), none, left)  # past the drag threshold
+    app.processEvents()
+    tm = window.table.table_model
+    column = column_of("maya_out_angle")
+    times = []
+    for i in range(MOVES):
+        phase = 2 * math.pi * i / 60
+        pos = start + QPoint(int(12 * math.cos(phase)), int(-14 * math.sin(phase) - 10))
+        t0 = time.perf_counter()
+        send(viewport, QEvent.Type.MouseMove, pos, none, left)
+        app.processEvents()  # deliver the paints the move caused
+        times.append(time.perf_counter() - t0)
+        state = window.model.state()
+        shown = tm.index(key, column).data(Qt.ItemDataRole.DisplayRole)
+        assert shown == f"{state.maya_out_angle[key]:.6g}", (shown, state.maya_out_angle[key])
+    send(viewport, QEvent.Type.MouseButtonRelease, pos, left, none)
+    app.processEvents()
+    assert window.model.undo_stack.count() >= 1
+    window.model.undo_stack.undo()
+    ms = np.array(times) * 1e3
+    median, p95 = statistics.median(ms), float(np.percentile(ms, 95))
+    print(f"{label:<42} median {median:6.2f} ms   p95 {p95:6.2f} ms   max {ms.max():6.2f} ms   ({MOVES} moves)")
+    return median, p95
+
+
+def main() -> int:
+    pg.setConfigOptions(mouseRateLimit=0)
+    app = application()
+    window = MainWindow()
+    window.ask_unsaved = lambda: "discard"
+    window.resize(1600, 1000)
+    window.show()
+    app.processEvents()
+    curve = make_curve()
+    window.load_document(cv.Document(curves=[curve], fps=24.0, format="bench"), None)
+    app.processEvents()
+    window.model.flush()
+    key = N_KEYS // 2 + 3  # a fixed-tangent key
+    results = []
+    window.frame_all()
+    app.processEvents()
+    results.append(run_drag(window, key, f"whole curve in view ({N_KEYS} keys)"))
+    state = window.model.state()
+    window.frame_range(float(state.frames[key - 20]), float(state.frames[key + 20]))
+    app.processEvents()
+    results.append(run_drag(window, key, "zoomed in (~40 keys, every key's handles)"))
+    ok = all(m <= 8.0 and p <= 16.0 for m, p in results)
+    print("targets median <= 8 ms, p95 <= 16 ms:", "met" if ok else "NOT met")
+    window.close()
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
