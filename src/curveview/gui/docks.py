@@ -62,9 +62,15 @@ class CurveListModel(QAbstractListModel):
         curve = self.model.sources[index.row()]
         if role == Qt.ItemDataRole.DisplayRole:
             kind = "Maya" if source_kind(curve) == "maya" else "Houdini"
-            return f"{curve.name or '(unnamed)'}   ({kind}, {len(curve.keys)} key{'s' if len(curve.keys) != 1 else ''})"
+            name = curve.name or "(unnamed)"
+            parent, _, leaf = name.rpartition("/")
+            count = f"{len(curve.keys)} key{'s' if len(curve.keys) != 1 else ''}"
+            # Houdini paths: the parameter first, so eliding keeps what tells channels apart.
+            return f"{leaf}  —  {parent}  ({count}, {kind})" if parent else f"{name}  ({count}, {kind})"
         if role == Qt.ItemDataRole.ForegroundRole:
             return QColor(theme.package_colour(source_kind(curve)))
+        if role == Qt.ItemDataRole.ToolTipRole:
+            return f"{curve.name}\n{len(curve.keys)} keys, {curve.fps:g} fps, {source_kind(curve)} source"
         if role == Qt.ItemDataRole.UserRole:
             return curve.name
         return None
@@ -90,6 +96,9 @@ class CurveListDock(QDockWidget):
         self.view.setModel(self.proxy)
         self.view.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
         self.view.setUniformItemSizes(True)
+        self.view.setTextElideMode(Qt.TextElideMode.ElideMiddle)
+        self.view.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.view.setWordWrap(False)
         self.view.selectionModel().currentChanged.connect(self._chosen)
         self.count = QLabel()
         self.count.setStyleSheet("color: #9A9A9A; padding: 2px;")

@@ -167,36 +167,40 @@ class PixelCurve(_ViewItem):
         if not self._pairs:
             px, py = decimate(px, py)
         p.save()
-        p.resetTransform()
-        p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        offsets = ((0.0, 0.0), (0.7, 0.0), (0.0, 0.7)) if self._width >= 2 else ((0.0, 0.0),)
-        if self._pairs:
-            groups = [(self._pen, slice(None))]
-            if group is not None and np.any(group):
-                groups = [(self._pen, ~group), (self._pen2, group)]
-            for pen, pick in groups:
-                lines = _lines(px[pick], py[pick], self._lines)
-                p.setPen(pen)
-                for dx, dy in offsets:
-                    p.translate(dx, dy)
-                    p.drawLines(*lines.drawargs())
-                    p.translate(-dx, -dy)
-        else:
-            p.setPen(self._pen)
-            finite = np.isfinite(py)
-            if np.all(finite):
-                polyline = _polygon(px, py)
-                for dx, dy in offsets:
-                    p.translate(dx, dy)
-                    p.drawPolyline(polyline)
-                    p.translate(-dx, -dy)
+        try:
+            p.resetTransform()
+            p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            offsets = ((0.0, 0.0), (0.7, 0.0), (0.0, 0.7)) if self._width >= 2 else ((0.0, 0.0),)
+            if self._pairs:
+                groups = [(self._pen, slice(None))]
+                if group is not None and np.any(group):
+                    groups = [(self._pen, ~group), (self._pen2, group)]
+                for pen, pick in groups:
+                    if px[pick].size < 2:
+                        continue  # an empty primitive array must never reach Qt
+                    lines = _lines(px[pick], py[pick], self._lines)
+                    p.setPen(pen)
+                    for dx, dy in offsets:
+                        p.translate(dx, dy)
+                        p.drawLines(*lines.drawargs())
+                        p.translate(-dx, -dy)
             else:
-                path = pg.arrayToQPath(px, py, connect="finite")
-                for dx, dy in offsets:
-                    p.translate(dx, dy)
-                    p.drawPath(path)
-                    p.translate(-dx, -dy)
-        p.restore()
+                p.setPen(self._pen)
+                finite = np.isfinite(py)
+                if np.all(finite):
+                    polyline = _polygon(px, py)
+                    for dx, dy in offsets:
+                        p.translate(dx, dy)
+                        p.drawPolyline(polyline)
+                        p.translate(-dx, -dy)
+                else:
+                    path = pg.arrayToQPath(px, py, connect="finite")
+                    for dx, dy in offsets:
+                        p.translate(dx, dy)
+                        p.drawPath(path)
+                        p.translate(-dx, -dy)
+        finally:
+            p.restore()
 
 
 def _polygon(px: FloatArray, py: FloatArray) -> QPolygonF:
@@ -378,14 +382,16 @@ class Markers(_ViewItem):
             self._pixmap = self._atlas(dpr)
             self._dpr = dpr
         px, py = _to_device(p, x[ok], y[ok])
-        p.save()
-        p.resetTransform()
+        style = np.clip(self._style[ok], 0, len(self._styles) - 1)
         self._frags.resize(px.size)
         frags = self._frags.ndarray()
         frags[:, 0] = px
         frags[:, 1] = py
-        frags[:, 2:6] = self._sources[self._style[ok]]
+        frags[:, 2:6] = self._sources[style]
         frags[:, 6:10] = [1.0 / dpr, 1.0 / dpr, 0.0, 1.0]
+        # Nothing may raise between save and restore: an unbalanced painter takes Qt down.
+        p.save()
+        p.resetTransform()
         p.drawPixmapFragments(*self._frags.drawargs(), self._pixmap)
         p.restore()
 
@@ -421,13 +427,15 @@ class XRegions(_ViewItem):
         bottom_right = p.transform().map(rect.bottomRight())
         top, bottom = sorted((top_left.y(), bottom_right.y()))
         p.save()
-        p.resetTransform()
-        p.setPen(Qt.PenStyle.NoPen)
-        p.setBrush(self._brush)
-        for a, b in zip(d0, d1, strict=True):
-            lo, hi = (a, b) if a <= b else (b, a)
-            p.drawRect(QRectF(lo, top, max(hi - lo, 1.0), bottom - top))
-        p.restore()
+        try:
+            p.resetTransform()
+            p.setPen(Qt.PenStyle.NoPen)
+            p.setBrush(self._brush)
+            for a, b in zip(d0, d1, strict=True):
+                lo, hi = (a, b) if a <= b else (b, a)
+                p.drawRect(QRectF(lo, top, max(hi - lo, 1.0), bottom - top))
+        finally:
+            p.restore()
 
 
 def path_for(x: FloatArray, y: FloatArray) -> QPainterPath:

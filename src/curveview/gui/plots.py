@@ -278,18 +278,14 @@ class CurvePlot(pg.PlotWidget):
         self.overlay = PixelCurve(theme.colour(other, 150), width=1, dash=True)
         self.curve = PixelCurve(own, width=2)
         # Handle lines: shaping handles in the package colour, the others (step, linear spans) grey.
+        handle = theme.handle_colour(package)
         self.lines = PixelCurve(
-            theme.colour(own, 200), pairs=True, second_colour=theme.colour(theme.INACTIVE, 150)
+            theme.colour(handle, 170), pairs=True, second_colour=theme.colour(theme.INACTIVE, 150)
         )
         self.handles = Markers(
             [
-                ("o", theme.HANDLE_SIZE, own, "#101010"),  # 0: a handle that shapes the curve
-                (
-                    "o",
-                    theme.HANDLE_SIZE,
-                    QColor(0, 0, 0, 0),
-                    own,
-                ),  # 1: ... drawn lengthened to be grabbable
+                ("o", theme.HANDLE_SIZE, handle, "#101010"),  # 0: a handle that shapes the curve
+                ("o", theme.HANDLE_SIZE, QColor(0, 0, 0, 0), handle),  # 1: drawn lengthened to grab
                 (
                     "o",
                     theme.HANDLE_SIZE - 2,
@@ -299,16 +295,17 @@ class CurvePlot(pg.PlotWidget):
             ]
         )
         symbol = "s" if package == MAYA else "o"
+        # Keys shrink when they crowd (a long curve zoomed out); selected keys stay big.
+        hollow = QColor(0, 0, 0, 0)
         self.keys = Markers(
             [
                 (symbol, theme.KEY_SIZE, theme.KEY, "#101010"),  # 0: a key
                 (symbol, theme.KEY_SIZE + 1, theme.SELECT, "#101010"),  # 1: a selected key
-                (
-                    "d",
-                    theme.KEY_SIZE - 2,
-                    QColor(0, 0, 0, 0),
-                    theme.KEY,
-                ),  # 2: an untied key's entering value
+                ("d", theme.KEY_SIZE - 2, hollow, theme.KEY),  # 2: an untied key's entering value
+                (symbol, 7, theme.KEY, "#101010"),  # 3: a key, crowded
+                ("d", 6, hollow, theme.KEY),  # 4: entering value, crowded
+                (symbol, 4, theme.KEY, theme.KEY),  # 5: a key, very crowded
+                ("d", 4, hollow, theme.KEY),  # 6: entering value, very crowded
             ]
         )
         self.cursor = pg.InfiniteLine(
@@ -364,7 +361,8 @@ class CurvePlot(pg.PlotWidget):
             for it in (self.keys, self.handles, self.lines):
                 it.setData(empty, empty, update=update)
             return
-        style = geo.selected_keys.astype(np.intp)
+        crowd = _crowding(geo.key_px)
+        style = np.where(geo.selected_keys, 1, (0, 3, 5)[crowd]).astype(np.intp)
         x, y = geo.key_x, geo.key_y
         if self.package != MAYA and state is not None:
             in_values = state.h_in_values[geo.keys]
@@ -372,7 +370,9 @@ class CurvePlot(pg.PlotWidget):
             if np.any(untied):
                 x = np.concatenate([x[untied], x])
                 y = np.concatenate([in_values[untied], y])
-                style = np.concatenate([np.full(int(untied.sum()), 2, np.intp), style])
+                style = np.concatenate(
+                    [np.full(int(untied.sum()), (2, 4, 6)[crowd], np.intp), style]
+                )
         self.keys.setData(x, y, style, update=update)
         act = geo.handle_active
         handle_style = np.where(act, np.where(geo.handle_lengthened, 1, 0), 2)
@@ -856,6 +856,14 @@ class CurvePlot(pg.PlotWidget):
         dx = mx * scale / vm.sx
         dy = my * scale / vm.sy
         self.model.set_handle(self.package, hit.index, hit.side, dx, dy, unify=bool(drag["smooth"]))
+
+
+def _crowding(key_px: FloatArray) -> int:
+    """0, 1 or 2: how crowded keys are on screen (median spacing >= 14, >= 6, < 6 pixels)."""
+    if key_px.size < 3:
+        return 0
+    spacing = float(np.median(np.diff(key_px)))
+    return 0 if spacing >= 14.0 else (1 if spacing >= 6.0 else 2)
 
 
 def _skip_hover_while_dragging(scene: pg.GraphicsScene) -> None:

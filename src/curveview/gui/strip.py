@@ -27,8 +27,9 @@ from curveview.gui.model import EditorModel
 from curveview.gui.sampling import Sampler
 from curveview.gui.state import reconstructed_notes
 
-#: Smallest top of the strip's value axis: differences below it read as zero.
-MIN_TOP = 1e-6
+#: Smallest top of the strip's value axis, as a fraction of the plots' visible value range:
+#: differences below it read as zero (the header still gives the exact largest one).
+MIN_TOP_FRACTION = 1e-4
 
 
 class _StripViewBox(pg.ViewBox):
@@ -79,6 +80,7 @@ class DifferenceStrip(QWidget):
         item.showGrid(x=True, y=True, alpha=theme.GRID_ALPHA)
         item.setLabel("left", "|Δ|")
         item.getAxis("left").setWidth(58)
+        item.getAxis("left").enableAutoSIPrefix(False)
         item.setLabel("bottom", "frame")
         self.shading = XRegions(theme.colour(theme.DIFF, theme.SHADE[3]))
         self.line = PixelCurve(theme.DIFF, width=2)
@@ -99,6 +101,8 @@ class DifferenceStrip(QWidget):
         self.shaded: list[tuple[float, float]] = []
         self._top = 1.0
         self._provisional = False
+        #: The plots' visible value range; sets the smallest top of the value axis.
+        self.value_span = 1.0
 
     # -- drawing ------------------------------------------------------------------------
 
@@ -115,7 +119,7 @@ class DifferenceStrip(QWidget):
         i1 = int(np.searchsorted(s.x, rect.right(), side="right"))
         visible = diff[i0:i1]
         top = float(np.nanmax(visible)) if visible.size and np.any(np.isfinite(visible)) else 0.0
-        top = max(top * 1.15, MIN_TOP)
+        top = max(top * 1.15, MIN_TOP_FRACTION * self.value_span, 1e-12)
         rescaled = not math.isclose(top, self._top, rel_tol=0.02)
         if rescaled:
             self._top = top

@@ -464,14 +464,12 @@ class KeyTable(QTableView):
         self.verticalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Fixed)
         self.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
         self.horizontalHeader().setDefaultSectionSize(104)
-        for field, width in (
-            ("frame", 70),
-            ("value", 80),
-            ("in_type", 92),
-            ("out_type", 92),
-            ("function", 170),
-        ):
-            self.setColumnWidth(column_of(field), width)
+        metrics = self.horizontalHeader().fontMetrics()
+        widths = {"frame": 64, "value": 76, "in_type": 92, "out_type": 92, "function": 190}
+        for column, (field, header, _) in enumerate(COLUMNS):
+            self.setColumnWidth(
+                column, max(widths.get(field, 96), metrics.horizontalAdvance(header) + 22)
+            )
         self.setEditTriggers(
             QAbstractItemView.EditTrigger.DoubleClicked
             | QAbstractItemView.EditTrigger.EditKeyPressed

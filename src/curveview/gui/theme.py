@@ -19,6 +19,9 @@ DIFF = "#D55E00"  # Okabe–Ito vermillion
 SELECT = "#F0E442"  # Okabe–Ito yellow
 KEY = "#F4F4F4"
 INACTIVE = "#8A8A8A"  # handles that do not shape the curve (step, linear spans)
+#: Handles: each package's hue mixed with grey, so a long handle never reads as the curve.
+MAYA_HANDLE = "#CBA758"
+HOUDINI_HANDLE = "#83B2CD"
 BACKGROUND = "#1F2124"
 PLOT_BACKGROUND = "#17191C"
 FOREGROUND = "#D6D6D6"
@@ -43,6 +46,11 @@ def colour(name: str, alpha: int = 255) -> QColor:
 def package_colour(package: str) -> str:
     """Maya's or Houdini's colour."""
     return MAYA if package == "maya" else HOUDINI
+
+
+def handle_colour(package: str) -> str:
+    """The colour of Maya's or Houdini's handles (lighter and greyer than the curve)."""
+    return MAYA_HANDLE if package == "maya" else HOUDINI_HANDLE
 
 
 def apply_dark_theme(app: QApplication) -> None:

@@ -612,7 +612,8 @@ class MainWindow(QMainWindow):
         self._update_info()
 
     def _view_changed(self, *args: object) -> None:
-        (x0, x1), _ = self.maya_plot.vb.viewRange()
+        (x0, x1), (y0, y1) = self.maya_plot.vb.viewRange()
+        self.strip.value_span = max(abs(y1 - y0), 1e-300)
         width = max(self.maya_plot.vb.width(), self.houdini_plot.vb.width(), 200)
         if self.sampler.set_view(x0, x1, int(width)):
             for plot in (self.maya_plot, self.houdini_plot):
