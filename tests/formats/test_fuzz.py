@@ -33,7 +33,8 @@ from hypothesis import strategies as st
 import curveview as cv
 from curveview.formats import FORMATS, FormatSpec
 
-FORMAT_NAMES = [spec.name for spec in FORMATS]
+#: Every registered reader but .mb, which refuses every file (tested in test_mb_is_refused).
+FORMAT_NAMES = [spec.name for spec in FORMATS if spec.name != "mb"]
 #: Inputs per format: 9 formats (ma, anim, atom, hip, chn, hscript, fbx, gltf, json) x 250.
 EXAMPLES_PER_FORMAT = int(os.environ.get("CURVEVIEW_FUZZ_EXAMPLES", "250"))
 LOAD_SECONDS = 2.0
@@ -229,14 +230,10 @@ def test_mutated_corpus_files(
     corpus: Path, tmp_path_factory: pytest.TempPathFactory, name: str
 ) -> None:
     spec = _spec(name)
-    try:
-        importlib.import_module(f"curveview.formats.{spec.module}")
-    except ModuleNotFoundError:
-        pytest.skip(f"the {name} reader (curveview.formats.{spec.module}) is not written yet")
+    importlib.import_module(f"curveview.formats.{spec.module}")
     folder = tmp_path_factory.mktemp(f"fuzz_{name}")
     files = _corpus_files(corpus, name) or _generated_seeds(corpus, name, folder)
-    if not files:
-        pytest.skip(f"no {name} file in the corpus to mutate")
+    assert files, f"no {name} file in the corpus or generated to mutate"
     originals = [path.read_bytes() for path in files]
     # The unmutated files must load.
     for path in files:
@@ -273,3 +270,11 @@ def test_mutations_change_the_input() -> None:
 
     collect()
     assert len(seen - {data}) >= 30
+
+
+def test_mb_is_refused(tmp_path: Path) -> None:
+    """A Maya binary scene is out of scope: a clear FormatError, whatever its bytes."""
+    path = tmp_path / "scene.mb"
+    path.write_bytes(b"FOR8\x00\x00\x00\x00\x00\x00\x00\x10Maya")
+    with pytest.raises(cv.FormatError, match=r"scene\.mb:@0: Maya binary scenes \(\.mb\) are not supported"):
+        cv.load(path)
