@@ -7,8 +7,11 @@ Counts pinned here were taken once from the corpus files' text with grep/awk
 
 from __future__ import annotations
 
+import dataclasses
+import importlib.util
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -580,17 +583,135 @@ def test_curves_from_arrays_refuses_bad_arrays() -> None:
         metadata=[{}],
         fps=24.0,
     )
-    with pytest.raises(ValueError, match="curve 'a': key 1 .*value must be finite"):
+    with pytest.raises(ValueError, match=r"curve 'a': key 1 .*value must be finite"):
         maya_ascii.curves_from_arrays(arrays)
     arrays.values = np.zeros(2)
-    with pytest.raises(ValueError, match="key 0 .*in_angle"):
+    with pytest.raises(ValueError, match=r"key 0 .*in_angle"):
         maya_ascii.curves_from_arrays(arrays)
     arrays.in_angles = np.full(2, np.nan)
     arrays.out_weights = np.array([-1.0, np.nan])
-    with pytest.raises(ValueError, match="key 0 .*out_weight"):
+    with pytest.raises(ValueError, match=r"key 0 .*out_weight"):
         maya_ascii.curves_from_arrays(arrays)
     arrays.out_weights = np.full(2, np.nan)
     assert maya_ascii.curves_from_arrays(arrays)[0].keys == (
         MayaKey(1.0, 0.0, "fixed", "fixed"),
         MayaKey(2.0, 0.0, "fixed", "fixed"),
     )
+
+
+# -- the common-shape fast paths give what the general code gives -------------------------
+
+#: A scene with the shapes the fast paths leave to the general code: a key array set
+#: twice, .kt/.kv children, long attribute names, flags, a comment and an escape
+#: inside statements, select, node.attr setAttrs, locks and other attributes.
+ODD_SHAPES = (
+    'createNode animCurveTA -n "odd";\n'
+    '\tsetAttr ".tan" 18;\n\tsetAttr -k on ".pre" 3;\n'
+    '\tsetAttr -s 4 ".ktv[0:3]"  1 0.5 2 1.25 3 -2 4 0;\n'
+    '\tsetAttr ".ktv[1].kv" 7;\n\tsetAttr ".ktv[2]" 3 8;\n'
+    '\tsetAttr -s 4 ".kit[0:3]"  1 9 18 2;\n\tsetAttr -s 4 ".keyTanOutType[0:3]" 1 1 1 1;\n'
+    '\tsetAttr -s 2 ".kix[0:1]"  0.1 0.2;\n'
+    '\tsetAttr -s 2 ".kiy[0:1]"  0.1 0.2;\n\tsetAttr ".kox[0]" 0.5;\n\tsetAttr ".koy[0]" 0.25;\n'
+    '\tsetAttr -s 4 ".ktl[0:3]" yes no yes no;\n\tsetAttr ".custom" -type "string" "a \\"b\\"; c";\n'
+    'createNode animCurveUL -n "driven";\n\tsetAttr -s 2 ".ktv[0:1]" 0 1 1 2;\n'
+    'createNode animCurveTL -n "plain";\n\tsetAttr ".wgt" no;\n\tsetAttr -s 2 ".ktv[0:1]" 1 5 2 6;\n'
+    'createNode transform -n "n";\nselect -ne odd;\nsetAttr ".pst" 1;\n'
+    'setAttr "plain.pre" 4;\nconnectAttr "odd.o" "n.rx";\nconnectAttr "n.tx" "driven.i";\n'
+    'connectAttr -f "plain.o" // a comment; with a semicolon\n "n.ty";\n'
+)
+
+
+def _outcome(path: Path) -> tuple[Any, ...]:
+    """Everything read_arrays gives (arrays as bytes, so NaN and -0.0 compare exactly), or the error."""
+    try:
+        arrays, document = maya_ascii.read_arrays(path)
+    except cv.FormatError as error:
+        return ("error", str(error))
+    parts: list[Any] = []
+    for name in (f.name for f in dataclasses.fields(arrays)):
+        value = getattr(arrays, name)
+        if isinstance(value, np.ndarray):
+            parts.append((name, str(value.dtype), value.shape, value.tobytes()))
+        else:
+            parts.append((name, repr(value)))
+    return ("ok", parts, document.fps, document.units, document.warnings)
+
+
+def _both_paths(path: Path, monkeypatch: pytest.MonkeyPatch) -> tuple[Any, Any]:
+    fast = _outcome(path)
+    with monkeypatch.context() as patch:
+        patch.setattr(maya_ascii, "_COMMON_SHAPES", False)
+        general = _outcome(path)
+    return fast, general
+
+
+def _bench_module() -> Any:
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_formats.py"
+    spec = importlib.util.spec_from_file_location("bench_formats_for_tests", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_common_shapes_read_as_the_general_code_corpus(
+    corpus: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """MayaPref_EyeBlink_animation.ma and studiolibrary_test_bake_connected_animation.ma."""
+    for name in (
+        "MayaPref_EyeBlink_animation.ma",
+        "studiolibrary_test_bake_connected_animation.ma",
+    ):
+        fast, general = _both_paths(corpus / "maya" / name, monkeypatch)
+        assert fast[0] == "ok", fast
+        assert fast == general, name
+
+
+def test_common_shapes_read_as_the_general_code_scenes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The benchmark's generated scene (small) and a scene of the shapes the fast paths skip."""
+    bench = tmp_path / "bench.ma"
+    keys = _bench_module().write_scene(bench, megabytes=1.0, curves=60)
+    fast, general = _both_paths(bench, monkeypatch)
+    assert fast[0] == "ok", fast
+    assert fast == general
+    shapes = {part[0]: part[2] for part in fast[1] if len(part) == 4}
+    assert shapes["frames"] == (keys,)  # every key written was read
+    odd = write_ma(tmp_path, ODD_SHAPES, name="odd.ma")
+    fast, general = _both_paths(odd, monkeypatch)
+    assert fast[0] == "ok", fast
+    assert fast == general
+    curve = {c.name: c for c in cv.load(odd).curves}["n.rx"]
+    # By hand: .ktv[1].kv 7 and .ktv[2] 3 8 replace the first setAttr's numbers.
+    assert curve.values.tolist() == [0.5, 7.0, 8.0, 0.0]
+    assert curve.pre_infinity == "cycle"
+
+
+_MUTATIONS = st.sampled_from(
+    [b";", b'"', b"\\", b"//", b" ", b"\n", b"nan", b"1e400", b"-", b".", b"e", b"x", b"_", b"+",
+     b"setAttr", b'".ktv[0:1]"', b'createNode animCurveTL -n "z";', b"-s 9", b"[", b"]", b":",
+     b"0", b"1", b"12345678901234567", b"\t", b"yes", b"\xa0", b'connectAttr "a.o" "b.c";']
+)  # fmt: skip
+
+
+@settings(
+    max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    edits=st.lists(
+        st.tuples(st.floats(0.0, 1.0), st.integers(0, 6), _MUTATIONS), min_size=1, max_size=4
+    )
+)
+def test_common_shapes_read_as_the_general_code_mutated(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, edits: list[tuple[float, int, bytes]]
+) -> None:
+    """Mutated scenes: the same arrays, warnings, or the same error (message and line)."""
+    data = bytearray((HEADER + ODD_SHAPES + "// End\n").encode())
+    for where, cut, text in edits:
+        at = int(where * len(data))
+        data[at : at + cut] = text
+    path = tmp_path / "mutated.ma"
+    path.write_bytes(bytes(data))
+    fast, general = _both_paths(path, monkeypatch)
+    assert fast == general

@@ -32,7 +32,7 @@ import gc
 import math
 import re
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -153,8 +153,11 @@ _ATTR_ALIASES = {
 }
 _NUMERIC_ARRAYS = ("ktv", "kit", "kot", "kix", "kiy", "kox", "koy")
 _NUMERIC_SET = frozenset(_NUMERIC_ARRAYS)
+_NUMERIC_NAMES = {name.encode(): name for name in _NUMERIC_ARRAYS}
+_ATTR_CODES = {name: code for code, name in enumerate(_NUMERIC_ARRAYS)}
 _BOOL_ARRAYS = {"ktl": "tangents_locked", "kwl": "weights_locked", "kbd": "breakdown"}
 _SCALARS = frozenset({"tan", "wgt", "pre", "pst", "roti"})
+_SCALAR_NAMES = {name.encode(): name for name in sorted(_SCALARS)}
 _TRUE_WORDS = frozenset({"yes", "true", "on", "1"})
 _FALSE_WORDS = frozenset({"no", "false", "off", "0"})
 
@@ -164,11 +167,21 @@ _KEY_CHUNK = 1 << 16  # keys built per chunk (bounds the temporary lists)
 # -- scanning ------------------------------------------------------------------
 
 _LEAD = re.compile(rb"(?:\s++|//[^\n]*+)*+")
-_SIMPLE_STATEMENT = re.compile(rb"[^;]*+;")
 _QUOTED_STATEMENT = re.compile(rb'(?:[^";/]++|"(?:[^"\\]++|\\[\s\S])*+"|//[^\n]*+|/)*+;')
 _COMMAND = re.compile(rb"[A-Za-z_]\w*+")
-# The common shape: setAttr [-s N] ".ktv[0:4]" (a key array of the current node).
-_ARRAY_SETATTR = re.compile(rb'\s++(?:-s\s++(\d++)\s++)?"\.(\w++)\[(\d++)(?::(\d++))?\]"')
+#: Read the statements Maya writes most (key arrays, settings, createNode,
+#: connectAttr) by one regex each, and scatter numbers by numpy assignments.  False
+#: runs the general code for every statement and piece: the same result, slower
+#: (the tests compare the two).
+_COMMON_SHAPES = True
+# The common statements of an animCurve node, in the shapes Maya writes them; any
+# other shape goes through the general statement code.
+_COMMON_STATEMENT = re.compile(
+    rb'(?P<array>setAttr\s++(?:-s\s++(\d++)\s++)?"\.(\w++)\[(\d++)(?::(\d++))?\]")'
+    rb'|(?P<scalar>setAttr\s++"\.(\w++)")'
+    rb'|(?P<node>createNode\s++([A-Za-z_]\w*+)\s++-n\s++"([^"\\]*+)"\s*+;)'
+    rb'|(?P<connect>connectAttr\s++"([^"\\]*+)"\s++"([^"\\]*+)"\s*+;)'
+)
 _SETATTR_HEAD = re.compile(
     rb'((?:\s++(?:-type\s++"[^"]*+"|-[A-Za-z]\w*+(?:\s++(?![-"])[^\s";]++)?))*+)\s*+"((?:[^"\\]|\\.)*+)"'
 )
@@ -422,12 +435,14 @@ def curves_from_arrays(arrays: KeyArrays) -> list[MayaCurve]:
             )
         raise
     everything = core_key_arrays(arrays)
+    columns = [getattr(everything, f.name) for f in fields(CoreKeyArrays)]
     curves: list[MayaCurve] = []
     with paused_gc():
         for i in range(count):
+            part = slice(offsets[i], offsets[i + 1])
             curves.append(
                 MayaCurve.from_arrays(
-                    everything.slice(slice(offsets[i], offsets[i + 1])),
+                    CoreKeyArrays(*[column[part] for column in columns]),
                     fps=fps,
                     weighted=arrays.weighted[i],
                     pre_infinity=arrays.pre_infinity[i],
@@ -559,6 +574,8 @@ class _Reader:
         self.other_attr_counts: dict[str, int] = {}
         self.references: list[str] = []
         self.statements = 0
+        # Set when a node's key array is set by more than one setAttr, or by .kt/.kv.
+        self.overlapping = False
 
     def run(self) -> tuple[KeyArrays, Document]:
         self._scan()
@@ -603,25 +620,84 @@ class _Reader:
     def _scan(self) -> None:
         data = self.src.data
         size = len(data)
-        lead, simple, quoted = _LEAD.match, _SIMPLE_STATEMENT.match, _QUOTED_STATEMENT.match
-        command, array_setattr = _COMMAND.match, _ARRAY_SETATTR.match
+        lead, quoted, command = _LEAD.match, _QUOTED_STATEMENT.match, _COMMAND.match
+        common = _COMMON_STATEMENT.match
+        use_common = _COMMON_SHAPES
         find, count = data.find, data.count
-        numeric = _NUMERIC_SET
+        numeric = _NUMERIC_NAMES
+        add_piece = self._add_piece
         current: _Node | None = None
         pos = 0
+        # The next backslash and the next "//" at or after the current statement:
+        # a statement holding neither (and an even number of quotes) ends at its first ';'.
+        next_escape = next_comment = -1
         while True:
             start = lead(data, pos).end()  # type: ignore[union-attr]
             if start >= size:
                 break
-            match = simple(data, start)
-            if match is None:
+            end = find(b";", start) + 1
+            if not end:
                 raise self.src.error(start, "statement has no closing ';': the file is truncated")
-            end = match.end()
-            if (
-                count(b'"', start, end) & 1
-                or find(b"\\", start, end) >= 0
-                or find(b"//", start, end) >= 0
-            ):
+            if next_escape < start:
+                next_escape = find(b"\\", start)
+                if next_escape < 0:
+                    next_escape = size
+            if next_comment < start:
+                next_comment = find(b"//", start)
+                if next_comment < 0:
+                    next_comment = size
+            plain = next_escape >= end and next_comment >= end
+            if plain and use_common:
+                fast = common(data, start)
+                if fast is not None:
+                    kind = fast.lastgroup
+                    if kind == "array" and current is not None:
+                        # setAttr [-s N] ".ktv[0:4]" numbers: a key array of the current node.
+                        attr = numeric.get(fast.group(3))
+                        head_end = fast.end()
+                        if attr is not None and find(b'"', head_end, end) < 0:
+                            pos = end
+                            self.statements += 1
+                            declared_text, lo_text, hi_text = fast.group(2, 4, 5)
+                            lo = int(lo_text)
+                            hi = int(hi_text) if hi_text is not None else lo
+                            declared = int(declared_text) if declared_text is not None else None
+                            piece = _Piece(attr, lo, hi, declared, head_end, end - 1, start)
+                            if (
+                                hi < lo
+                                or (declared is not None and hi >= declared)
+                                or attr in current.pieces
+                            ):
+                                add_piece(current, piece)  # raises, or notes the overlap
+                            else:
+                                current.pieces[attr] = [piece]
+                            continue
+                    elif kind == "scalar" and current is not None:
+                        # setAttr ".tan" 18: a setting of the current node.
+                        attr_bytes = fast.group(7)
+                        if attr_bytes in _SCALAR_NAMES and find(b'"', fast.end(), end) < 0:
+                            pos = end
+                            self.statements += 1
+                            current.scalars[_SCALAR_NAMES[attr_bytes]] = (
+                                start,
+                                data[fast.end() : end - 1].decode("latin-1").strip(),
+                            )
+                            continue
+                    elif kind == "node" and fast.end() == end:
+                        pos = end
+                        self.statements += 1
+                        current = self._new_node(
+                            start, fast.group(9).decode("latin-1"), unescape(fast.group(10))
+                        )
+                        continue
+                    elif kind == "connect" and fast.end() == end:
+                        pos = end
+                        self.statements += 1
+                        self.connections.append(
+                            (unescape(fast.group(12)), unescape(fast.group(13)))
+                        )
+                        continue
+            if not plain or count(b'"', start, end) & 1:
                 match = quoted(data, start)
                 if match is None:
                     raise self.src.error(
@@ -641,12 +717,6 @@ class _Reader:
             after = word.end()
             if cmd == b"setAttr":
                 if current is not None:
-                    fast = array_setattr(data, after, end)
-                    if fast is not None:
-                        attr = fast.group(2).decode()
-                        if attr in numeric and find(b'"', fast.end(), end) < 0:
-                            self._array_piece(current, start, fast, end - 1, attr)
-                            continue
                     self._set_attr(current, start, after, end - 1)
                 else:
                     # Only an explicit "node.attr" can reach a curve from here.
@@ -677,15 +747,6 @@ class _Reader:
                     current.other.get("addAttr", "") + " " + text + ";"
                 ).strip()
 
-    def _array_piece(
-        self, node: _Node, stmt: int, match: re.Match[bytes], end: int, attr: str
-    ) -> None:
-        """``setAttr [-s N] ".attr[lo:hi]" numbers`` on the current node (the common case)."""
-        declared = int(match.group(1)) if match.group(1) is not None else None
-        lo = int(match.group(3))
-        hi = int(match.group(4)) if match.group(4) is not None else lo
-        self._add_piece(node, _Piece(attr, lo, hi, declared, match.end(), end, stmt))
-
     def _add_piece(self, node: _Node, piece: _Piece) -> None:
         if piece.hi < piece.lo:
             raise self.src.error(
@@ -697,19 +758,29 @@ class _Reader:
                 f"setAttr -s {piece.declared} {piece.label()}: index {piece.hi} is past the declared count "
                 f"{piece.declared}",
             )
-        node.pieces.setdefault(piece.attr, []).append(piece)
+        same = node.pieces.get(piece.attr)
+        if same is None:
+            node.pieces[piece.attr] = [piece]
+        else:
+            same.append(piece)
+            self.overlapping = True
+        if piece.component is not None:
+            self.overlapping = True
 
     def _create_node(self, stmt: int, start: int, end: int) -> _Node | None:
         tokens = _tokens(self.src.data, start, end)
         if not tokens:
             raise self.src.error(stmt, "createNode needs a node type")
-        node_type = tokens[0][0]
-        if node_type not in ANIM_CURVE_TYPES:
-            return None
         name = None
         for i, (text, was_quoted) in enumerate(tokens):
             if text in ("-n", "-name") and not was_quoted and i + 1 < len(tokens):
                 name = tokens[i + 1][0]
+        return self._new_node(stmt, tokens[0][0], name)
+
+    def _new_node(self, stmt: int, node_type: str, name: str | None) -> _Node | None:
+        """The node of ``createNode node_type -n name`` (None if not an animCurve)."""
+        if node_type not in ANIM_CURVE_TYPES:
+            return None
         if name is None:
             name = f"{node_type}{sum(1 for n in self.order if n.node_type == node_type) + 1}"
             self.warnings.append(
@@ -857,20 +928,25 @@ class _Reader:
         """Convert the number text of ``pieces`` in batches and put each number in its key's slot.
 
         One :func:`numpy.fromstring` call per ~8 MB of text; pieces are applied in
-        file order, so a later ``setAttr`` of an index wins.
+        file order, so a later ``setAttr`` of an index wins.  When no key array of
+        a node is set twice (the way Maya writes scenes) each batch is scattered by
+        one numpy assignment per attribute; otherwise piece by piece.
         """
         data = self.src.data
+        counts = [p.numbers for p in pieces]
+        lengths = [p.end - p.start for p in pieces]
         i = 0
         while i < len(pieces):
             j, size = i, 0
             while j < len(pieces) and (size < _BATCH_BYTES or j == i):
-                size += pieces[j].end - pieces[j].start
+                size += lengths[j]
                 j += 1
             batch = pieces[i:j]
-            expected = sum(p.numbers for p in batch)
+            batch_counts = counts[i:j]
+            expected = sum(batch_counts)
             text = b" ".join([data[p.start : p.end] for p in batch])
             numbers = None
-            if text.strip():  # numpy reads white space alone as [-1.0]
+            if text and not text.isspace():  # numpy reads white space alone as [-1.0]
                 try:
                     numbers = np.fromstring(text, dtype=np.float64, sep=" ")
                 except ValueError:
@@ -881,24 +957,16 @@ class _Reader:
                 raise self.src.error(batch[0].stmt, "setAttr: expected numbers in the key arrays")
             bad = np.flatnonzero(~np.isfinite(numbers))
             if len(bad):
-                ends = np.cumsum([p.numbers for p in batch])
+                ends = np.cumsum(batch_counts)
                 k = int(np.searchsorted(ends, bad[0], side="right"))
                 start = int(ends[k - 1]) if k else 0
                 self._number_error(
                     batch[k], int(bad[0]) - start, "a finite number (NaN and infinity are not keys)"
                 )
-            at = 0
-            for piece in batch:
-                chunk = numbers[at : at + piece.numbers]
-                at += piece.numbers
-                lo, hi = piece.base + piece.lo, piece.base + piece.hi + 1
-                if piece.attr != "ktv":
-                    arrays[piece.attr][lo:hi] = chunk
-                elif piece.component is None:
-                    arrays["kt"][lo:hi] = chunk[0::2]
-                    arrays["kv"][lo:hi] = chunk[1::2]
-                else:
-                    arrays["kt" if piece.component == 0 else "kv"][lo:hi] = chunk
+            if self.overlapping or not _COMMON_SHAPES:
+                _scatter_pieces(batch, numbers, arrays)
+            else:
+                _scatter_batch(batch, batch_counts, numbers, arrays)
             i = j
 
     def _locate_number_error(self, batch: list[_Piece]) -> None:
@@ -948,10 +1016,8 @@ class _Reader:
 
         for attr in ("kit", "kot"):
             codes = arrays[attr]
-            fractional = np.flatnonzero(
-                codes != np.floor(codes)
-            )  # NaN (no code) compares unequal too
-            fractional = fractional[~np.isnan(codes[fractional])]
+            # NaN (no code) compares unequal too, hence the second test.
+            fractional = np.flatnonzero((codes != np.floor(codes)) & ~np.isnan(codes))
             if len(fractional):
                 node, key = where(int(fractional[0]))
                 found = self._piece_for(node, attr, key)
@@ -977,7 +1043,16 @@ class _Reader:
                     f"{times[k - 1]:g}; expected increasing times",
                 )
 
-        settings = [self._settings(node) for node in nodes]
+        # Nodes with the same setting texts have the same settings (an error is
+        # raised by the first node that has it, so only good settings are shared).
+        known: dict[tuple[tuple[str, str], ...], dict[str, Any]] = {}
+        settings = []
+        for node in nodes:
+            texts = tuple([(attr, text) for attr, (_stmt, text) in node.scalars.items()])
+            setting = known.get(texts)
+            if setting is None:
+                setting = known[texts] = self._settings(node)
+            settings.append(setting)
         tan_codes = np.clip([s["default_code"] for s in settings], -1, np.iinfo(np.int32).max)
         key_defaults = np.repeat(tan_codes.astype(np.int32), counts)
         weighted = np.array([s["weighted"] for s in settings], dtype=bool)
@@ -991,9 +1066,12 @@ class _Reader:
             )
 
         # Tangent vectors -> angles and weights (SEMANTICS §1).
-        is_time = np.array([ANIM_CURVE_TYPES[n.node_type][0] == "time" for n in nodes], dtype=bool)
+        node_types = [n.node_type for n in nodes]
+        time_input = {t: ANIM_CURVE_TYPES[t][0] == "time" for t in set(node_types)}
+        is_time = np.array([time_input[t] for t in node_types], dtype=bool)
         x_scale = _per_key(np.where(is_time, self.units.fps, 1.0), counts)
-        y_scale = _per_key(np.array([self._y_scale(n.node_type) for n in nodes]), counts)
+        y_scales = {t: self._y_scale(t) for t in time_input}
+        y_scale = _per_key(np.array([y_scales[t] for t in node_types], dtype=np.float64), counts)
         key_weighted = np.repeat(weighted, counts)
         angles, weights, stored = {}, {}, {}
         partial: dict[int, list[str]] = {}
@@ -1014,24 +1092,30 @@ class _Reader:
                     f"animCurve {node.name!r}: key {key}: .{x_attr} is {x[k]!r}; expected x >= 0 "
                     "(tangents point towards increasing time)",
                 )
-            fx = np.where(has, x, 0.0) * x_scale
-            fy = np.where(has, y, 0.0) * y_scale
+            # Only the keys with a stored vector (element-wise numpy: the same numbers
+            # as computing every key and masking the others).
+            with_vector = np.flatnonzero(has)
+            fx = x[with_vector] * _subset(x_scale, with_vector)
+            fy = y[with_vector] * _subset(y_scale, with_vector)
+            del x, y
             with np.errstate(over="ignore"):
-                weight = np.hypot(fx, fy) / 3.0
-            overflow = np.flatnonzero(has & key_weighted & ~np.isfinite(weight))
+                some_weights = np.hypot(fx, fy) / 3.0
+            counted = key_weighted[with_vector]
+            overflow = with_vector[counted & ~np.isfinite(some_weights)]
             if len(overflow):
                 node, key = where(int(overflow[0]))
                 raise src.error(
                     node.stmt, f"animCurve {node.name!r}: key {key}: the {side} tangent is too long"
                 )
-            del x, y
-            angle = np.arctan2(fy, fx, out=fy)
+            some_angles = np.arctan2(fy, fx, out=fy)
             del fx
-            np.degrees(angle, out=angle)
-            angle[~has] = np.nan
-            weight[~(has & key_weighted)] = np.nan
+            np.degrees(some_angles, out=some_angles)
+            angle = np.full(total, np.nan)
+            angle[with_vector] = some_angles
+            weight = np.full(total, np.nan)
+            weight[with_vector[counted]] = some_weights[counted]
             angles[side], weights[side], stored[side] = angle, weight, has
-            del angle, weight
+            del angle, weight, some_angles, some_weights, with_vector, counted
         fixed = tangent_type_index("fixed")
         fixed_missing = ((in_types == fixed) & ~stored["in"]) | (
             (out_types == fixed) & ~stored["out"]
@@ -1144,6 +1228,8 @@ class _Reader:
         pieces = node.pieces.get("ktv", [])
         declared = [p.declared for p in pieces if p.declared is not None]
         count = max(declared) if declared else max((p.hi + 1 for p in pieces), default=0)
+        if all(piece.hi < count for same in node.pieces.values() for piece in same):
+            return count
         for name in _NUMERIC_ARRAYS:
             for piece in node.pieces.get(name, ()):
                 if piece.hi >= count:
@@ -1223,6 +1309,61 @@ class _Reader:
             "metadata": metadata,
             "warnings": warnings,
         }
+
+
+def _scatter_pieces(
+    pieces: list[_Piece], numbers: FloatArray, arrays: dict[str, FloatArray]
+) -> None:
+    """Put the numbers of ``pieces`` (in file order) in their keys' slots, piece by piece."""
+    at = 0
+    for piece in pieces:
+        chunk = numbers[at : at + piece.numbers]
+        at += piece.numbers
+        lo, hi = piece.base + piece.lo, piece.base + piece.hi + 1
+        if piece.attr != "ktv":
+            arrays[piece.attr][lo:hi] = chunk
+        elif piece.component is None:
+            arrays["kt"][lo:hi] = chunk[0::2]
+            arrays["kv"][lo:hi] = chunk[1::2]
+        else:
+            arrays["kt" if piece.component == 0 else "kv"][lo:hi] = chunk
+
+
+def _scatter_batch(
+    pieces: list[_Piece], counts: list[int], numbers: FloatArray, arrays: dict[str, FloatArray]
+) -> None:
+    """:func:`_scatter_pieces` for pieces that set each key of an array at most once.
+
+    No two pieces write the same slot, so one fancy-index assignment per attribute
+    gives what the piece-by-piece loop gives.  ``.ktv`` pieces hold whole pairs
+    (no ``.kt``/``.kv`` pieces: those files take the other path).
+    """
+    first_key = np.array([p.base + p.lo for p in pieces], dtype=np.int64)
+    keys = np.array([p.hi - p.lo + 1 for p in pieces], dtype=np.int64)
+    first_number = np.zeros(len(pieces), dtype=np.int64)
+    np.cumsum(counts[:-1], out=first_number[1:])
+    attrs = np.array([_ATTR_CODES[p.attr] for p in pieces], dtype=np.int8)
+    for code in np.unique(attrs).tolist():
+        name = _NUMERIC_ARRAYS[code]
+        chosen = attrs == code
+        piece_keys = keys[chosen]
+        before = np.zeros(len(piece_keys), dtype=np.int64)
+        np.cumsum(piece_keys[:-1], out=before[1:])
+        step = np.arange(int(before[-1] + piece_keys[-1]), dtype=np.int64)
+        slots = np.repeat(first_key[chosen] - before, piece_keys) + step
+        if name == "ktv":
+            source = np.repeat(first_number[chosen] - 2 * before, piece_keys) + 2 * step
+            arrays["kt"][slots] = numbers[source]
+            source += 1
+            arrays["kv"][slots] = numbers[source]
+        else:
+            source = np.repeat(first_number[chosen] - before, piece_keys) + step
+            arrays[name][slots] = numbers[source]
+
+
+def _subset(per_key: FloatArray | float, index: IntArray) -> FloatArray | float:
+    """``per_key[index]``, or the one number that stands for every key."""
+    return per_key if isinstance(per_key, float) else per_key[index]
 
 
 def _per_key(per_curve: FloatArray, counts: IntArray) -> FloatArray | float:
