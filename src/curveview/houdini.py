@@ -350,18 +350,7 @@ class HoudiniChannel:
         length = t_last - t_first
         if length == 0.0:
             return np.full(t.shape, last_value)
-        r = (t - (t_first if is_pre else t_last)) / length
-        phase = np.abs(r - np.trunc(r)) * length
-        k = np.abs(np.trunc(r)) + 1.0
-        if mode in ("cycle", "cycleoffset"):
-            tau = t_last - phase if is_pre else t_first + phase
-        else:
-            odd = np.fmod(k, 2.0) == 1.0
-            tau = (
-                np.where(odd, t_first + phase, t_last - phase)
-                if is_pre
-                else np.where(odd, t_last - phase, t_first + phase)
-            )
+        tau, k = kernels.fold_time(t, t_first, t_last, mode == "oscillate", is_pre)
         np.clip(tau, t_first, t_last, out=tau)
         folded = self._evaluate_inside(tau)
         if mode == "cycleoffset":

@@ -359,3 +359,40 @@ def should_use_sorted(n_samples: int, n_spans: int) -> bool:
 def is_sorted(seconds: FloatArray) -> bool:
     """True when the samples are in non-decreasing order."""
     return seconds.size < 2 or bool(np.all(seconds[1:] >= seconds[:-1]))
+
+
+def fold_time(
+    t: FloatArray, t_first: float, t_last: float, oscillate: bool, is_pre: bool
+) -> tuple[FloatArray, FloatArray]:
+    """Fold times outside ``[t_first, t_last]`` back into it, as Maya's cycle and oscillate do.
+
+    Parameters
+    ----------
+    t
+        Times in seconds, all before ``t_first`` (``is_pre``) or after ``t_last``.
+    t_first, t_last
+        The keyed range, with ``t_last > t_first``.
+    oscillate
+        Mirror every other cycle (oscillate) rather than repeat (cycle).
+    is_pre
+        Whether the times are before the first key.
+
+    Returns
+    -------
+    tau, k
+        The folded times, and the 1-based cycle number of each time (for the
+        value offset of cycle-with-offset).  SEMANTICS §3 "Infinity".
+    """
+    length = t_last - t_first
+    r = (t - (t_first if is_pre else t_last)) / length
+    phase = np.abs(r - np.trunc(r)) * length
+    k = np.abs(np.trunc(r)) + 1.0
+    if not oscillate:
+        tau = t_last - phase if is_pre else t_first + phase
+    else:
+        odd = np.fmod(k, 2.0) == 1.0
+        if is_pre:
+            tau = np.where(odd, t_first + phase, t_last - phase)
+        else:
+            tau = np.where(odd, t_last - phase, t_first + phase)
+    return np.asarray(tau), k

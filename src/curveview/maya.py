@@ -589,17 +589,7 @@ class MayaCurve:
         length = t_last - t_first
         if length == 0.0:
             return np.zeros(t.shape)
-        r = (t - (t_first if is_pre else t_last)) / length
-        phase = np.abs(r - np.trunc(r)) * length
-        k = np.abs(np.trunc(r)) + 1.0
-        if mode in ("cycle", "cycle_relative"):
-            tau = t_last - phase if is_pre else t_first + phase
-        else:  # oscillate
-            odd = np.fmod(k, 2.0) == 1.0
-            if is_pre:
-                tau = np.where(odd, t_first + phase, t_last - phase)
-            else:
-                tau = np.where(odd, t_last - phase, t_first + phase)
+        tau, k = kernels.fold_time(t, t_first, t_last, mode == "oscillate", is_pre)
         ticks = tau * MAYA_TICKS_PER_SECOND
         tau = np.copysign(np.floor(np.abs(ticks) + 0.5), ticks) / MAYA_TICKS_PER_SECOND
         np.clip(tau, t_first, t_last, out=tau)
