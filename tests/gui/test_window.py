@@ -447,3 +447,85 @@ def test_screenshot_run(tmp_path: Path, qapp) -> None:  # type: ignore[no-untype
     image = QImage(str(out))
     assert not image.isNull() and image.width() >= 1200 and image.height() >= 800
     assert run(str(tmp_path / "nope.anim"), str(tmp_path / "x.png")) == 2
+
+
+def test_drop_a_file_opens_it(window: MainWindow, corpus: Path) -> None:
+    """Dropping a file on the window opens it (houdini/sidefxlabs_splatter_sphere2.chn)."""
+    from PySide6.QtCore import QMimeData, QUrl
+    from PySide6.QtGui import QDropEvent
+
+    path = corpus / "houdini" / "sidefxlabs_splatter_sphere2.chn"
+    mime = QMimeData()
+    mime.setUrls([QUrl.fromLocalFile(str(path))])
+    event = QDropEvent(QPointF(50, 50), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier)
+    window.dropEvent(event)
+    assert window.path == path
+    assert window.curve_dock.names() == [c.name for c in cv.load(path).curves]
+
+
+def test_export_view_png(window: MainWindow, tmp_path: Path) -> None:
+    """The view exports as a PNG with the plots' colours in it."""
+    out = tmp_path / "view.png"
+    assert window.export_png(out)
+    image = QImage(str(out))
+    assert image.width() == window.central.width() and image.height() == window.central.height()
+    colours = {image.pixelColor(x, y).name() for x in range(0, image.width(), 3) for y in range(0, image.height(), 3)}
+    assert "#e69f00" in colours and "#56b4e9" in colours  # Maya orange and Houdini sky blue drawn
+
+
+def test_houdini_axis_seconds_or_frames(window: MainWindow) -> None:
+    """The Houdini axis labels (F - 1) / fps in seconds, or frames."""
+    axis = window.houdini_plot.time_axis
+    assert axis.tickStrings([1.0, 25.0, 49.0], 1.0, 24.0) == ["0", "1", "2"]
+    window.axis_combo.setCurrentIndex(window.axis_combo.findData("frames"))
+    window.axis_combo.activated.emit(window.axis_combo.currentIndex())
+    assert axis.mode == "frames"
+    assert axis.tickStrings([1.0, 25.0], 1.0, 24.0) == ["1", "25"]
+
+
+def test_tangent_menu_and_weighted_box(window: MainWindow) -> None:
+    """The Tangents menu sets the selected keys' type; the Weighted box toggles weighting (undoable)."""
+    window.model.set_selection({0})
+    menu = window.tangent_menu
+    window._fill_tangent_menu(menu)
+    both = next(a for a in menu.actions() if a.menu() and a.text().startswith("In"))
+    flat = next(a for a in both.menu().actions() if a.text() == "flat")
+    flat.trigger()
+    key = window.model.state().maya.keys[0]
+    assert (key.in_type, key.out_type) == ("flat", "flat")
+    assert window.model.state().maya_out_angle[0] == 0.0
+    window.weighted_box.setChecked(False)
+    assert not window.model.state().maya.weighted
+    window.model.undo_stack.undo()
+    assert window.weighted_box.isChecked() and window.model.state().maya.weighted
+
+
+def test_non_weighted_rule_combo_and_undo(window: MainWindow) -> None:
+    """The non-weighted rule changes the derived channel; undo across it keeps the chosen rule."""
+    window.model.set_current(1)
+    window.model.set_number(1, "value", "3.5")
+    combo = window.non_weighted_combo
+    combo.setCurrentIndex(combo.findData("seed"))
+    combo.activated.emit(combo.currentIndex())
+    state = window.model.state()
+    _, accel = cv.maya_to_houdini(state.maya_out_angle, np.ones(state.n_keys), 24.0)
+    np.testing.assert_allclose(state.h_out_accel, accel, rtol=1e-12)
+    window.model.undo_stack.undo()
+    state = window.model.state()
+    assert state.maya_values[1] == 4.0 and state.non_weighted == "seed"
+    np.testing.assert_allclose(
+        state.h_out_accel, cv.maya_to_houdini(state.maya_out_angle, np.ones(state.n_keys), 24.0)[1], rtol=1e-12
+    )
+
+
+def test_cursor_scrub_in_the_strip(window: MainWindow) -> None:
+    """Clicking in the strip moves the time cursor; the readout shows both packages' values there."""
+    strip = window.strip
+    target = strip.plot.mapFromScene(strip.vb.mapViewToScene(QPointF(25.0, 0.0)))
+    click(strip.plot, target)
+    frame = window.cursor_frame
+    assert frame == pytest.approx(25.0, abs=0.2)
+    assert window.maya_plot.cursor.value() == frame and window.houdini_plot.cursor.value() == frame
+    state = window.model.state()
+    m = float(state.maya.evaluate(frame))
+    assert f"Maya {m:.6g}" in strip.readout.text()

@@ -225,6 +225,10 @@ class EditorModel(QObject):
     # -- applying commands (called by commands only) -------------------------------------
 
     def _apply_state(self, index: int, state: CurveState, dirty: tuple[int, int] | None) -> None:
+        if state.non_weighted != self.non_weighted:
+            # Undo or redo across a change of the non-weighted rule: convert with the rule in use.
+            state = state.with_non_weighted(self.non_weighted)
+            dirty = None
         self._states[index] = state
         self.sources[index] = state.source
         if index != self.current:
@@ -249,9 +253,7 @@ class EditorModel(QObject):
         self._idle.start()
 
     def _on_idle(self) -> None:
-        if self._merge is not None:
-            # A drag is paused: bring the comparison up to date, the drag goes on.
-            pass
+        # Also while a drag pauses: the comparison catches up, the drag goes on.
         state = self.state()
         if state is not None and not state.report_ready:
             _ = state.report
