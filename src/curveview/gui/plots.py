@@ -292,6 +292,12 @@ class CurvePlot(pg.PlotWidget):
                     theme.colour(theme.INACTIVE),
                     "#222222",
                 ),  # 2: shapes nothing
+                (
+                    "o",
+                    theme.HANDLE_SIZE + 2,
+                    theme.SELECT,
+                    "#101010",
+                ),  # 3: the handle being dragged
             ]
         )
         symbol = "s" if package == MAYA else "o"
@@ -325,6 +331,7 @@ class CurvePlot(pg.PlotWidget):
         self.rubber.setParentItem(self.vb)
         self._geometry: Geometry | None = None
         self._drag: dict[str, object] | None = None
+        self._grabbed: tuple[int, str] | None = None  # the handle being dragged, drawn highlighted
         self.vb.sigRangeChanged.connect(self._range_changed)
         self.setMouseTracking(True)
         _skip_hover_while_dragging(self.scene())
@@ -376,6 +383,12 @@ class CurvePlot(pg.PlotWidget):
         self.keys.setData(x, y, style, update=update)
         act = geo.handle_active
         handle_style = np.where(act, np.where(geo.handle_lengthened, 1, 0), 2)
+        grabbed = self._grabbed
+        if grabbed is not None:
+            side = 0 if grabbed[1] == "in" else 1
+            handle_style = np.where(
+                (geo.handle_key == grabbed[0]) & (geo.handle_side == side), 3, handle_style
+            )
         self.handles.setData(geo.handle_x, geo.handle_y, handle_style, update=update)
         self.lines.setData(
             *_pairs(geo.anchor_x, geo.anchor_y, geo.handle_x, geo.handle_y),
@@ -730,7 +743,9 @@ class CurvePlot(pg.PlotWidget):
         if ev.isFinish():  # type: ignore[attr-defined]
             self._drag = None
             if mode in ("key", "handle"):
+                self._grabbed = None
                 self.model.end_drag()
+                self.redraw_keys()
         return True
 
     def _start_drag(self, ev: object) -> dict[str, object] | None:
@@ -769,6 +784,7 @@ class CurvePlot(pg.PlotWidget):
         else:
             smooth = state.h_in_slope[hit.index] == state.h_out_slope[hit.index]
         self.model.begin_drag()
+        self._grabbed = (hit.index, hit.side)
         return {
             "mode": "handle",
             "start": start,
