@@ -174,13 +174,22 @@ _COMMAND = re.compile(rb"[A-Za-z_]\w*+")
 #: runs the general code for every statement and piece: the same result, slower
 #: (the tests compare the two).
 _COMMON_SHAPES = True
-# The common statements of an animCurve node, in the shapes Maya writes them; any
-# other shape goes through the general statement code.
+# The common statements of an animCurve node, in the shapes Maya writes them, from
+# the end of the previous statement: a setAttr's head (its numbers or value run to
+# the next ';' and must hold no quote, backslash or "//"), or a whole statement
+# whose text holds no backslash, no '/' (so no comment) and no ';' or quote outside
+# the pairs shown.  The general code would end each at the same ';'.  Any other
+# shape goes through the general statement code.
 _COMMON_STATEMENT = re.compile(
-    rb'(?P<array>setAttr\s++(?:-s\s++(\d++)\s++)?"\.(\w++)\[(\d++)(?::(\d++))?\]")'
-    rb'|(?P<scalar>setAttr\s++"\.(\w++)")'
-    rb'|(?P<node>createNode\s++([A-Za-z_]\w*+)\s++-n\s++"([^"\\]*+)"\s*+;)'
-    rb'|(?P<connect>connectAttr\s++"([^"\\]*+)"\s++"([^"\\]*+)"\s*+;)'
+    rb"(?:\s++|//[^\n]*+)*+"
+    rb"(?:"
+    rb'(?P<array>setAttr\s++(?:-s\s++(?P<declared>\d++)\s++)?"\.(?P<attr>ktv|kit|kot|kix|kiy|kox|koy)'
+    rb'\[(?P<lo>\d++)(?::(?P<hi>\d++))?\]")'
+    rb'|(?P<scalar>setAttr\s++"\.(?P<setting>tan|wgt|pre|pst|roti)")'
+    rb'|(?P<node>createNode\s++(?P<type>[A-Za-z_]\w*+)\s++-n\s++"(?P<name>[^;"\\/]*+)"\s*+;)'
+    rb'|(?P<connect>connectAttr\s++"(?P<source>[^;"\\/]*+)"\s++"(?P<target>[^;"\\/]*+)"\s*+;)'
+    rb'|(?P<ignored>rename\s(?:[^;"\\/]++|"[^;"\\/]*+")*+;)'
+    rb")"
 )
 _SETATTR_HEAD = re.compile(
     rb'((?:\s++(?:-type\s++"[^"]*+"|-[A-Za-z]\w*+(?:\s++(?![-"])[^\s";]++)?))*+)\s*+"((?:[^"\\]|\\.)*+)"'
@@ -632,6 +641,73 @@ class _Reader:
         # a statement holding neither (and an even number of quotes) ends at its first ';'.
         next_escape = next_comment = -1
         while True:
+            if use_common:
+                fast = common(data, pos)
+                if fast is not None:
+                    kind = fast.lastgroup
+                    if kind in ("array", "scalar") and current is not None:
+                        head_end = fast.end()
+                        end = find(b";", head_end) + 1
+                        if next_escape < head_end:
+                            next_escape = find(b"\\", head_end)
+                            if next_escape < 0:
+                                next_escape = size
+                        if next_comment < head_end:
+                            next_comment = find(b"//", head_end)
+                            if next_comment < 0:
+                                next_comment = size
+                        if (
+                            end
+                            and next_escape >= end
+                            and next_comment >= end
+                            and find(b'"', head_end, end) < 0
+                        ):
+                            pos = end
+                            self.statements += 1
+                            stmt = fast.start(kind)
+                            if kind == "scalar":
+                                # setAttr ".tan" 18: a setting of the current node.
+                                current.scalars[_SCALAR_NAMES[fast.group("setting")]] = (
+                                    stmt,
+                                    data[head_end : end - 1].decode("latin-1").strip(),
+                                )
+                                continue
+                            # setAttr [-s N] ".ktv[0:4]" numbers: a key array of the current node.
+                            attr = numeric[fast.group("attr")]
+                            declared_text, lo_text, hi_text = fast.group("declared", "lo", "hi")
+                            lo = int(lo_text)
+                            hi = int(hi_text) if hi_text is not None else lo
+                            declared = int(declared_text) if declared_text is not None else None
+                            piece = _Piece(attr, lo, hi, declared, head_end, end - 1, stmt)
+                            if (
+                                hi < lo
+                                or (declared is not None and hi >= declared)
+                                or attr in current.pieces
+                            ):
+                                add_piece(current, piece)  # raises, or notes the overlap
+                            else:
+                                current.pieces[attr] = [piece]
+                            continue
+                    if kind == "node":
+                        current = self._new_node(
+                            fast.start(kind),
+                            fast.group("type").decode("latin-1"),
+                            unescape(fast.group("name")),
+                        )
+                        pos = fast.end()
+                        self.statements += 1
+                        continue
+                    if kind == "connect":
+                        self.connections.append(
+                            (unescape(fast.group("source")), unescape(fast.group("target")))
+                        )
+                        pos = fast.end()
+                        self.statements += 1
+                        continue
+                    if kind == "ignored":
+                        pos = fast.end()
+                        self.statements += 1
+                        continue
             start = lead(data, pos).end()  # type: ignore[union-attr]
             if start >= size:
                 break
@@ -647,56 +723,6 @@ class _Reader:
                 if next_comment < 0:
                     next_comment = size
             plain = next_escape >= end and next_comment >= end
-            if plain and use_common:
-                fast = common(data, start)
-                if fast is not None:
-                    kind = fast.lastgroup
-                    if kind == "array" and current is not None:
-                        # setAttr [-s N] ".ktv[0:4]" numbers: a key array of the current node.
-                        attr = numeric.get(fast.group(3))
-                        head_end = fast.end()
-                        if attr is not None and find(b'"', head_end, end) < 0:
-                            pos = end
-                            self.statements += 1
-                            declared_text, lo_text, hi_text = fast.group(2, 4, 5)
-                            lo = int(lo_text)
-                            hi = int(hi_text) if hi_text is not None else lo
-                            declared = int(declared_text) if declared_text is not None else None
-                            piece = _Piece(attr, lo, hi, declared, head_end, end - 1, start)
-                            if (
-                                hi < lo
-                                or (declared is not None and hi >= declared)
-                                or attr in current.pieces
-                            ):
-                                add_piece(current, piece)  # raises, or notes the overlap
-                            else:
-                                current.pieces[attr] = [piece]
-                            continue
-                    elif kind == "scalar" and current is not None:
-                        # setAttr ".tan" 18: a setting of the current node.
-                        attr_bytes = fast.group(7)
-                        if attr_bytes in _SCALAR_NAMES and find(b'"', fast.end(), end) < 0:
-                            pos = end
-                            self.statements += 1
-                            current.scalars[_SCALAR_NAMES[attr_bytes]] = (
-                                start,
-                                data[fast.end() : end - 1].decode("latin-1").strip(),
-                            )
-                            continue
-                    elif kind == "node" and fast.end() == end:
-                        pos = end
-                        self.statements += 1
-                        current = self._new_node(
-                            start, fast.group(9).decode("latin-1"), unescape(fast.group(10))
-                        )
-                        continue
-                    elif kind == "connect" and fast.end() == end:
-                        pos = end
-                        self.statements += 1
-                        self.connections.append(
-                            (unescape(fast.group(12)), unescape(fast.group(13)))
-                        )
-                        continue
             if not plain or count(b'"', start, end) & 1:
                 match = quoted(data, start)
                 if match is None:
@@ -1097,7 +1123,6 @@ class _Reader:
             with_vector = np.flatnonzero(has)
             fx = x[with_vector] * _subset(x_scale, with_vector)
             fy = y[with_vector] * _subset(y_scale, with_vector)
-            del x, y
             with np.errstate(over="ignore"):
                 some_weights = np.hypot(fx, fy) / 3.0
             counted = key_weighted[with_vector]
@@ -1110,9 +1135,12 @@ class _Reader:
             some_angles = np.arctan2(fy, fx, out=fy)
             del fx
             np.degrees(some_angles, out=some_angles)
-            angle = np.full(total, np.nan)
+            # The vector's arrays (already in memory) become the angles and weights.
+            angle, weight = x, y
+            del x, y
+            angle.fill(np.nan)
             angle[with_vector] = some_angles
-            weight = np.full(total, np.nan)
+            weight.fill(np.nan)
             weight[with_vector[counted]] = some_weights[counted]
             angles[side], weights[side], stored[side] = angle, weight, has
             del angle, weight, some_angles, some_weights, with_vector, counted
