@@ -2,7 +2,7 @@
 
 Run::
 
-    .venv/bin/python benchmarks/bench_formats.py [--megabytes 100] [--curves 20000] [--runs 3]
+    .venv/bin/python benchmarks/bench_formats.py [--megabytes 100] [--curves 20000] [--runs 3] [--profile]
 
 The scene is generated in a temporary folder, as Maya writes scenes:
 
@@ -112,6 +112,30 @@ def write_scene(path: Path, megabytes: float = 100.0, curves: int = 20_000, seed
     return total_keys
 
 
+_PROFILE = r"""
+import cProfile, pstats, sys
+from curveview.formats import load
+cProfile.run("load(sys.argv[1])", sys.argv[2])
+pstats.Stats(sys.argv[2]).sort_stats("tottime").print_stats(int(sys.argv[3]))
+"""
+
+
+def profile_once(path: Path, top: int = 15) -> str:
+    """cProfile of ``curveview.load(path)`` in a fresh process: the ``top`` functions by own time.
+
+    Profiling slows Python-level calls down far more than numpy's, so the shares are
+    a guide to where the time goes, not the unprofiled figures.
+    """
+    stats = path.with_suffix(".prof")
+    result = subprocess.run(
+        [sys.executable, "-c", _PROFILE, str(path), str(stats), str(top)],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return result.stdout
+
+
 def run_once(path: Path, mode: str = "load") -> dict[str, float]:
     """Load ``path`` in a fresh process (``mode`` "load" or "arrays"); its time, counts and peak memory."""
     result = subprocess.run(
@@ -137,6 +161,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--megabytes", type=float, default=100.0)
     parser.add_argument("--curves", type=int, default=20_000)
     parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument(
+        "--profile", action="store_true", help="also print a cProfile of one load (top 15)"
+    )
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="curveview-bench-") as tmp:
         path = Path(tmp) / "bench.ma"
@@ -147,6 +174,7 @@ def main(argv: list[str] | None = None) -> int:
         )
         runs = [run_once(path) for _ in range(args.runs)]
         parser_runs = [run_once(path, "arrays") for _ in range(args.runs)]
+        profile = profile_once(path) if args.profile else ""
     for run in runs + parser_runs:
         if run["curves"] != args.curves or run["keys"] != keys:
             print("error: the loaded document does not have the generated curves and keys")
@@ -161,6 +189,8 @@ def main(argv: list[str] | None = None) -> int:
         f"parser alone (read_arrays, no MayaKey objects): median {parse_speed:.1f} MB/s, "
         f"peak memory {parse_ratio:.2f}x the file size"
     )
+    if profile:
+        print(profile)
     return 0
 
 

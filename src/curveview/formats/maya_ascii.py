@@ -17,12 +17,16 @@ converted from Maya's internal unit (radians, centimetres) to the scene's.
 Driven-key curves (``animCurveU*``) take a driver value as input: their key
 "frames" are driver values, and their angles are measured in (driver, value) space.
 
-Speed: the file is read as bytes and split into statements with ``bytes`` searches
-and a simple regex; the quote-aware regex runs only on the few statements with an
-odd number of quotes, an escape or a comment.  The number text of all key arrays
-is converted by a few :func:`numpy.fromstring` calls, and every tangent
-computation runs on file-wide arrays (:func:`read_arrays`).  The Python work per
-key is the :class:`~curveview.maya.MayaKey` object itself.
+Speed: the file is read as bytes.  The statements Maya writes most (a key array's
+or a setting's ``setAttr`` head, ``createNode``, ``connectAttr``, ``rename``) are
+recognised by one regex each with the white space before them; their ends are
+found with ``bytes`` searches, and any other shape goes through the general
+statement code (the quote-aware regex only for statements with an odd number of
+quotes, an escape or a comment).  The number text of all key arrays is converted
+by one :func:`numpy.fromstring` call per ~8 MB and scattered into file-wide arrays
+by one numpy assignment per attribute; every tangent computation runs on those
+arrays (:func:`read_arrays`).  That number conversion is most of the time of a
+large scene (docs/formats_maya.md, "Speed").
 """
 
 from __future__ import annotations
