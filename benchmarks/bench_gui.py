@@ -54,13 +54,31 @@ def make_curve(seed: int = 11) -> cv.MayaCurve:
             a_in, a_out = rng.uniform(-50, 50, 2)
             w_in, w_out = rng.uniform(0.5, 2.0, 2)
             keys.append(
-                cv.MayaKey(float(frame), float(value), "fixed", "fixed", float(a_in), float(w_in), float(a_out), float(w_out))
+                cv.MayaKey(
+                    float(frame),
+                    float(value),
+                    "fixed",
+                    "fixed",
+                    float(a_in),
+                    float(w_in),
+                    float(a_out),
+                    float(w_out),
+                )
             )
     return cv.MayaCurve(keys, fps=24.0, weighted=True, name="bench.2000keys")
 
 
-def send(widget: object, kind: QEvent.Type, pos: QPoint, button: Qt.MouseButton, buttons: Qt.MouseButton) -> None:
-    event = QMouseEvent(kind, QPointF(pos), QPointF(widget.mapToGlobal(pos)), button, buttons, Qt.KeyboardModifier.NoModifier)  # type: ignore[attr-defined]
+def send(
+    widget: object, kind: QEvent.Type, pos: QPoint, button: Qt.MouseButton, buttons: Qt.MouseButton
+) -> None:
+    event = QMouseEvent(
+        kind,
+        QPointF(pos),
+        QPointF(widget.mapToGlobal(pos)),
+        button,
+        buttons,
+        Qt.KeyboardModifier.NoModifier,
+    )  # type: ignore[attr-defined]
     QApplication.sendEvent(widget, event)
 
 
@@ -77,18 +95,23 @@ def run_drag(window: MainWindow, key: int, label: str) -> tuple[float, float]:
     left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
     send(viewport, QEvent.Type.MouseMove, start, none, none)
     send(viewport, QEvent.Type.MouseButtonPress, start, left, left)
-    send(viewport, QEvent.Type.MouseMove, start + QPoint(6, 0), none, left)  # past the drag threshold
+    send(
+        viewport, QEvent.Type.MouseMove, start + QPoint(6, 0), none, left
+    )  # past the drag threshold
     app.processEvents()
     tm = window.table.table_model
     column = column_of("maya_out_angle")
     times = []
+    handler = []
     for i in range(MOVES):
         phase = 2 * math.pi * i / 60
         pos = start + QPoint(int(12 * math.cos(phase)), int(-14 * math.sin(phase) - 10))
         t0 = time.perf_counter()
         send(viewport, QEvent.Type.MouseMove, pos, none, left)
+        t1 = time.perf_counter()
         app.processEvents()  # deliver the paints the move caused
         times.append(time.perf_counter() - t0)
+        handler.append(t1 - t0)
         state = window.model.state()
         shown = tm.index(key, column).data(Qt.ItemDataRole.DisplayRole)
         assert shown == f"{state.maya_out_angle[key]:.6g}", (shown, state.maya_out_angle[key])
@@ -97,8 +120,16 @@ def run_drag(window: MainWindow, key: int, label: str) -> tuple[float, float]:
     assert window.model.undo_stack.count() >= 1
     window.model.undo_stack.undo()
     ms = np.array(times) * 1e3
+    hs = np.array(handler) * 1e3
     median, p95 = statistics.median(ms), float(np.percentile(ms, 95))
-    print(f"{label:<42} median {median:6.2f} ms   p95 {p95:6.2f} ms   max {ms.max():6.2f} ms   ({MOVES} moves)")
+    print(f"{label}  ({MOVES} moves)")
+    print(
+        f"  updated and painted   median {median:6.2f} ms   p95 {p95:6.2f} ms   max {ms.max():6.2f} ms"
+    )
+    print(
+        f"  updated, paint queued median {statistics.median(hs):6.2f} ms   p95 {float(np.percentile(hs, 95)):6.2f} ms"
+        "   (model, conversion, samples, view data; before Qt paints)"
+    )
     return median, p95
 
 
@@ -118,13 +149,15 @@ def main() -> int:
     results = []
     window.frame_all()
     app.processEvents()
-    results.append(run_drag(window, key, f"whole curve in view ({N_KEYS} keys)"))
+    results.append(
+        run_drag(window, key, f"whole curve in view ({N_KEYS} keys, handles of the selected key)")
+    )
     state = window.model.state()
     window.frame_range(float(state.frames[key - 20]), float(state.frames[key + 20]))
     app.processEvents()
-    results.append(run_drag(window, key, "zoomed in (~40 keys, every key's handles)"))
+    results.append(run_drag(window, key, "zoomed in on ~40 keys (every visible key's handles)"))
     ok = all(m <= 8.0 and p <= 16.0 for m, p in results)
-    print("targets median <= 8 ms, p95 <= 16 ms:", "met" if ok else "NOT met")
+    print("targets (updated and painted) median <= 8 ms, p95 <= 16 ms:", "met" if ok else "NOT met")
     window.close()
     return 0 if ok else 1
 

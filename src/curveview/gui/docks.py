@@ -66,7 +66,11 @@ class CurveListModel(QAbstractListModel):
             parent, _, leaf = name.rpartition("/")
             count = f"{len(curve.keys)} key{'s' if len(curve.keys) != 1 else ''}"
             # Houdini paths: the parameter first, so eliding keeps what tells channels apart.
-            return f"{leaf}  —  {parent}  ({count}, {kind})" if parent else f"{name}  ({count}, {kind})"
+            return (
+                f"{leaf}  —  {parent}  ({count}, {kind})"
+                if parent
+                else f"{name}  ({count}, {kind})"
+            )
         if role == Qt.ItemDataRole.ForegroundRole:
             return QColor(theme.package_colour(source_kind(curve)))
         if role == Qt.ItemDataRole.ToolTipRole:

@@ -332,7 +332,10 @@ class CurvePlot(pg.PlotWidget):
         self._geometry: Geometry | None = None
         self._drag: dict[str, object] | None = None
         self._grabbed: tuple[int, str] | None = None  # the handle being dragged, drawn highlighted
+        self._vm: ViewMap | None = None
         self.vb.sigRangeChanged.connect(self._range_changed)
+        self.vb.sigResized.connect(self._range_changed)
+        self.vb.sigTransformChanged.connect(self._range_changed)
         self.setMouseTracking(True)
         _skip_hover_while_dragging(self.scene())
 
@@ -451,7 +454,19 @@ class CurvePlot(pg.PlotWidget):
             self.time_axis.set_mode(self.options.houdini_axis, fps)
 
     def _range_changed(self) -> None:
+        self._vm = None
         self.redraw_keys()
+
+    def view_map(self) -> ViewMap:
+        """The current view-to-scene map (cached until the view range or the size changes)."""
+        if self._vm is None:
+            self._vm = ViewMap.of(self.vb)
+        return self._vm
+
+    def resizeEvent(self, ev: object) -> None:
+        """A new size changes the view-to-scene map."""
+        self._vm = None
+        super().resizeEvent(ev)
 
     # -- geometry -------------------------------------------------------------------------
 
@@ -464,7 +479,7 @@ class CurvePlot(pg.PlotWidget):
         state = self.model.state()
         if state is None or state.n_keys == 0:
             return None
-        vm = ViewMap.of(self.vb)
+        vm = self.view_map()
         rect = self.vb.viewRect()
         margin = 0.1 * rect.width()
         frames = state.frames
@@ -512,7 +527,7 @@ class CurvePlot(pg.PlotWidget):
         return (
             geo.n_keys == state.n_keys
             and geo.selection == self.model.selection
-            and geo.vm == ViewMap.of(self.vb)
+            and geo.vm == self.view_map()
         )
 
     def _update_geometry(
@@ -667,7 +682,7 @@ class CurvePlot(pg.PlotWidget):
         state = self.model.state()
         if state is None:
             return None
-        vm = ViewMap.of(self.vb)
+        vm = self.view_map()
         px, py = vm.to_scene(
             state.frames[index : index + 1], self.key_values(state)[index : index + 1]
         )
@@ -713,7 +728,7 @@ class CurvePlot(pg.PlotWidget):
         state = self.model.state()
         if state is None:
             return
-        vm = ViewMap.of(self.vb)
+        vm = self.view_map()
         frame, _ = vm.to_view(scene_pos.x(), scene_pos.y())
         m, h = state.evaluate(np.array([frame]))
         value = float(m[0] if self.package == MAYA else h[0])
@@ -760,7 +775,7 @@ class CurvePlot(pg.PlotWidget):
         state = self.model.state()
         if hit is None or state is None:
             return {"mode": "box", "start": start, "mods": mods}
-        vm = ViewMap.of(self.vb)
+        vm = self.view_map()
         if hit.kind == "key":
             if hit.index not in self.model.selection:
                 self.model.set_selection({hit.index})
@@ -868,7 +883,7 @@ class CurvePlot(pg.PlotWidget):
         if shown == 0.0:
             return
         scale = true_length(shown) / shown
-        vm = ViewMap.of(self.vb)
+        vm = self.view_map()
         dx = mx * scale / vm.sx
         dy = my * scale / vm.sy
         self.model.set_handle(self.package, hit.index, hit.side, dx, dy, unify=bool(drag["smooth"]))
