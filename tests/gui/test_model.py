@@ -327,3 +327,25 @@ def test_edit_keys_refuses_bad_keys(model: EditorModel) -> None:
     assert not model.edit_keys({2: bad}, "bad")
     assert model.state() is state
     assert messages and "order" in messages[-1]
+
+
+def test_houdini_document_handles(qapp) -> None:  # type: ignore[no-untyped-def]
+    """On a Houdini channel, a Houdini handle sets slope and accel; a Maya one goes through maya_to_houdini."""
+    keys = [
+        HoudiniKey(1, 0.0, 0.0, 12.0, 0.2, 0.2),
+        HoudiniKey(13, 5.0, -6.0, 0.0, 0.3, None),
+        HoudiniKey(25, 1.0),
+    ]
+    m = EditorModel()
+    m.set_document(Document(curves=[HoudiniChannel(keys, name="h")], fps=24.0))
+    assert m.set_handle(HOUDINI, 0, "out", 4.8, 2.0)  # 4.8 frames = 0.2 s
+    key = m.state().houdini.keys[0]
+    assert key.out_slope == pytest.approx(2.0 / 0.2, rel=1e-12)
+    assert key.out_accel == pytest.approx(math.hypot(0.2, 2.0), rel=1e-12)
+    assert m.set_handle(MAYA, 1, "in", -3.0, -1.5)
+    state = m.state()
+    angle = math.degrees(math.atan2(1.5, 3.0))
+    slope, accel = cv.maya_to_houdini(angle, math.hypot(3.0, 1.5), 24.0)
+    assert state.houdini.keys[1].in_slope == pytest.approx(slope, rel=1e-12)
+    assert state.houdini.keys[1].in_accel == pytest.approx(accel, rel=1e-12)
+    assert state.maya_in_angle[1] == pytest.approx(angle, abs=1e-9)

@@ -457,7 +457,13 @@ def test_drop_a_file_opens_it(window: MainWindow, corpus: Path) -> None:
     path = corpus / "houdini" / "sidefxlabs_splatter_sphere2.chn"
     mime = QMimeData()
     mime.setUrls([QUrl.fromLocalFile(str(path))])
-    event = QDropEvent(QPointF(50, 50), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier)
+    event = QDropEvent(
+        QPointF(50, 50),
+        Qt.DropAction.CopyAction,
+        mime,
+        Qt.MouseButton.LeftButton,
+        Qt.KeyboardModifier.NoModifier,
+    )
     window.dropEvent(event)
     assert window.path == path
     assert window.curve_dock.names() == [c.name for c in cv.load(path).curves]
@@ -469,7 +475,11 @@ def test_export_view_png(window: MainWindow, tmp_path: Path) -> None:
     assert window.export_png(out)
     image = QImage(str(out))
     assert image.width() == window.central.width() and image.height() == window.central.height()
-    colours = {image.pixelColor(x, y).name() for x in range(0, image.width(), 3) for y in range(0, image.height(), 3)}
+    colours = {
+        image.pixelColor(x, y).name()
+        for x in range(0, image.width(), 3)
+        for y in range(0, image.height(), 3)
+    }
     assert "#e69f00" in colours and "#56b4e9" in colours  # Maya orange and Houdini sky blue drawn
 
 
@@ -514,7 +524,9 @@ def test_non_weighted_rule_combo_and_undo(window: MainWindow) -> None:
     state = window.model.state()
     assert state.maya_values[1] == 4.0 and state.non_weighted == "seed"
     np.testing.assert_allclose(
-        state.h_out_accel, cv.maya_to_houdini(state.maya_out_angle, np.ones(state.n_keys), 24.0)[1], rtol=1e-12
+        state.h_out_accel,
+        cv.maya_to_houdini(state.maya_out_angle, np.ones(state.n_keys), 24.0)[1],
+        rtol=1e-12,
     )
 
 
@@ -529,3 +541,23 @@ def test_cursor_scrub_in_the_strip(window: MainWindow) -> None:
     state = window.model.state()
     m = float(state.maya.evaluate(frame))
     assert f"Maya {m:.6g}" in strip.readout.text()
+
+
+@pytest.mark.parametrize("suffix", [".anim", ".chn", ".cmd"])
+def test_export_each_package_format(
+    window: MainWindow, corpus: Path, tmp_path: Path, suffix: str
+) -> None:
+    """A Houdini file (houdini/sidefxlabs_dembones_sphere1.chn) exports as .anim (converted), .chn and hscript."""
+    source = corpus / "houdini" / "sidefxlabs_dembones_sphere1.chn"
+    assert window.open_path(source), window.last_error
+    out = tmp_path / f"out{suffix}"
+    assert window.save_to(out), window.last_error
+    written = cv.load(out)
+    assert len(written.curves) == len(
+        window.curve_dock.names()
+    )  # names follow each format's convention
+    package = "maya" if suffix == ".anim" else "houdini"
+    expected = window.model.converted_document(package).curves
+    for got, want in zip(written.curves, expected, strict=True):
+        assert [k.frame for k in got.keys] == pytest.approx([k.frame for k in want.keys])
+        assert [k.value for k in got.keys] == pytest.approx([k.value for k in want.keys], abs=1e-6)
