@@ -436,6 +436,32 @@ def _span_grid(frames: FloatArray, samples_per_frame: int) -> FloatArray:
     return np.concatenate([grid, frames[-1:]])
 
 
+def infinity_frames(
+    curve: MayaCurve, channel: HoudiniChannel, samples_per_frame: int = 16
+) -> tuple[FloatArray, FloatArray]:
+    """The comparison grid before the first and after the last key.
+
+    One keyed range's length on each side where either package's mode is not a
+    plain hold (Maya constant, Houdini hold); empty arrays otherwise.
+    """
+    frames = curve.frames
+    if frames.size == 0:
+        return np.zeros(0), np.zeros(0)
+    t_range = float(frames[-1] - frames[0]) if frames.size > 1 else 1.0
+    span = _span_grid(np.array([0.0, t_range]), samples_per_frame)
+    pre = (
+        frames[0] - t_range + span[:-1]
+        if curve.pre_infinity != "constant" or channel.before != "hold"
+        else np.zeros(0)
+    )
+    post = (
+        frames[-1] + span[1:]
+        if curve.post_infinity != "constant" or channel.after != "hold"
+        else np.zeros(0)
+    )
+    return pre, post
+
+
 def compare(
     curve: MayaCurve, channel: HoudiniChannel, samples_per_frame: int = 16, tolerance: float = 1e-9
 ) -> Report:
@@ -459,14 +485,7 @@ def compare(
     """
     frames = comparison_frames(curve, samples_per_frame)
     n = len(curve.keys)
-    t_range = float(frames[-1] - frames[0]) if n > 1 else 1.0
-    pre_frames = post_frames = np.zeros(0)
-    if curve.pre_infinity != "constant" or channel.before != "hold":
-        pre_frames = (
-            frames[0] - t_range + _span_grid(np.array([0.0, t_range]), samples_per_frame)[:-1]
-        )
-    if curve.post_infinity != "constant" or channel.after != "hold":
-        post_frames = frames[-1] + _span_grid(np.array([0.0, t_range]), samples_per_frame)[1:]
+    pre_frames, post_frames = infinity_frames(curve, channel, samples_per_frame)
     all_frames = np.concatenate([pre_frames, frames, post_frames])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UnevaluatedExpressionWarning)
@@ -479,7 +498,7 @@ def compare(
     if len(pre_frames):
         mask = all_frames < frames[0]
         segments.append(
-            _infinity_segment(-1, all_frames, diff, mask, curve.pre_infinity, channel.before)
+            infinity_segment(-1, all_frames[mask], diff[mask], curve.pre_infinity, channel.before)
         )
     if n > 1:
         # Per-segment largest difference and its frame, in one vectorised pass:
@@ -541,8 +560,8 @@ def compare(
     if len(post_frames):
         mask = all_frames > frames[-1]
         segments.append(
-            _infinity_segment(
-                max(n - 1, 0), all_frames, diff, mask, curve.post_infinity, channel.after
+            infinity_segment(
+                max(n - 1, 0), all_frames[mask], diff[mask], curve.post_infinity, channel.after
             )
         )
     err, at = _max_at(diff, all_frames, np.ones(all_frames.shape, dtype=bool))
@@ -586,14 +605,21 @@ def _keys_match(curve: MayaCurve, channel: HoudiniChannel) -> bool:
     return bool(np.allclose(curve.frames, channel.frames, rtol=0.0, atol=1e-9))
 
 
-def _infinity_segment(
-    index: int,
-    frames: FloatArray,
-    diff: FloatArray,
-    mask: NDArray[np.bool_],
-    maya_mode: str,
-    houdini_mode: str,
+def infinity_segment(
+    index: int, frames: FloatArray, diff: FloatArray, maya_mode: str, houdini_mode: str
 ) -> SegmentReport:
+    """The report of a pre-infinity (``index`` -1) or post-infinity range.
+
+    Parameters
+    ----------
+    index
+        -1 before the first key, ``n_keys - 1`` after the last.
+    frames, diff
+        The range's grid (see :func:`infinity_frames`) and ``|Maya - Houdini|`` on it.
+    maya_mode, houdini_mode
+        The curve's infinity mode and the channel's extrapolation on that side.
+    """
+    mask = np.ones(frames.shape, dtype=bool)
     err, at = _max_at(diff, frames, mask)
     reasons: list[Reason] = []
     side = "pre" if index < 0 else "post"

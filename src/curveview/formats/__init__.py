@@ -187,6 +187,9 @@ def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
     tmp = Path(tmp_name)
     try:
         write(tmp)
+        # mkstemp makes the file 0600: give it the mode the old file had, or the
+        # mode a new file gets under the umask, as a plain open() would.
+        os.chmod(tmp, _mode_for(path))
         os.replace(tmp, path)
     except FormatError:
         tmp.unlink(missing_ok=True)
@@ -197,6 +200,15 @@ def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def _mode_for(path: Path) -> int:
+    try:
+        return path.stat().st_mode & 0o7777
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
 
 
 __all__ = ["FORMATS", "FormatSpec", "atomic_write", "load", "save", "spec_for"]

@@ -805,30 +805,18 @@ def _infinity_segments(
     frames = state.frames if state is not None else maya.frames
     if frames.size < 2:
         return []
-    t_range = float(frames[-1] - frames[0])
-    span = bridge._span_grid(np.array([0.0, t_range]), 16)
+    pre, post = bridge.infinity_frames(maya, houdini)
     out: list[SegmentReport] = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UnevaluatedExpressionWarning)
-        if maya.pre_infinity != "constant" or houdini.before != "hold":
-            grid = frames[0] - t_range + span[:-1]
-            diff = evaluate(grid)
+        if pre.size:
             out.append(
-                bridge._infinity_segment(
-                    -1, grid, diff, np.ones(grid.shape, bool), maya.pre_infinity, houdini.before
-                )
+                bridge.infinity_segment(-1, pre, evaluate(pre), maya.pre_infinity, houdini.before)
             )
-        if maya.post_infinity != "constant" or houdini.after != "hold":
-            grid = frames[-1] + span[1:]
-            diff = evaluate(grid)
+        if post.size:
             out.append(
-                bridge._infinity_segment(
-                    len(frames) - 1,
-                    grid,
-                    diff,
-                    np.ones(grid.shape, bool),
-                    maya.post_infinity,
-                    houdini.after,
+                bridge.infinity_segment(
+                    len(frames) - 1, post, evaluate(post), maya.post_infinity, houdini.after
                 )
             )
     return out
