@@ -23,7 +23,7 @@ def test_every_registered_module_imports_and_reads() -> None:
 def test_suffix_lookup_and_override(tmp_path: Path) -> None:
     assert spec_for("a/b/scene.MA").name == "ma"
     assert spec_for("x.anything", format="chn").name == "chn"
-    with pytest.raises(cv.FormatError, match="unknown file suffix '.xyz'"):
+    with pytest.raises(cv.FormatError, match=r"unknown file suffix '\.xyz'"):
         spec_for("x.xyz")
     with pytest.raises(cv.FormatError, match="unknown format 'nope'"):
         spec_for("x.ma", format="nope")

@@ -653,13 +653,22 @@ def _sign(x: FloatArray) -> FloatArray:
     return np.where(x < 0.0, -1.0, 1.0)
 
 
-def _computed_directions(curve: MayaCurve, side: str) -> tuple[FloatArray, FloatArray]:
-    """Tangent vectors (seconds, value) each key would get from its type on ``side``."""
+_T = _TYPE_INDEX
+
+
+def _computed_directions(
+    curve: MayaCurve, side: str, needed: NDArray[np.bool_]
+) -> tuple[FloatArray, FloatArray]:
+    """Tangent vectors (seconds, value) each key would get from its type on ``side``.
+
+    Only keys in ``needed`` (those without an explicit angle) get a meaningful
+    direction; the rest keep a flat placeholder, which the caller overwrites.
+    """
     t, v = curve.seconds, curve.values
     n = len(t)
-    types = _TYPE_NAMES[getattr(curve.key_arrays, f"{side}_types")]
     if n == 1:
         return np.ones(1), np.zeros(1)
+    codes = getattr(curve.key_arrays, f"{side}_types")
     dt = np.diff(t)
     dv = np.diff(v)
     # Length of the span on this side (the one neighbour's at an end).
@@ -669,9 +678,15 @@ def _computed_directions(curve: MayaCurve, side: str) -> tuple[FloatArray, Float
     else:
         span_t = np.concatenate([dt, dt[-1:]])
         span_v = np.concatenate([dv, dv[-1:]])
+    x = span_t
+    y = np.zeros(n)
+    if not np.any(needed):
+        return x, y
+    present = set(np.unique(codes[needed]).tolist())
     # Slopes of the spans before and after each key (end keys copy their one span).
-    prev_slope = np.concatenate([[dv[0] / dt[0]], dv / dt])
-    next_slope = np.concatenate([dv / dt, [dv[-1] / dt[-1]]])
+    slopes = dv / dt
+    prev_slope = np.concatenate([slopes[:1], slopes])
+    next_slope = np.concatenate([slopes, slopes[-1:]])
     interior = np.zeros(n, dtype=bool)
     interior[1:-1] = True
     # Central difference for spline-like types; end keys aim at their one neighbour.
@@ -680,22 +695,19 @@ def _computed_directions(curve: MayaCurve, side: str) -> tuple[FloatArray, Float
     central[0] = prev_slope[0]
     central[-1] = next_slope[-1]
 
-    x = span_t.copy()
-    y = np.zeros(n)
-    type_array = types.astype(str)
-
     # auto, automix, autoease (AnimX).
-    auto_mask = np.isin(type_array, ("auto", "automix", "autoease")) & interior
-    if np.any(auto_mask):
+    if present & {_T["auto"], _T["automix"], _T["autoease"]}:
+        auto_mask = (
+            (codes == _T["auto"]) | (codes == _T["automix"]) | (codes == _T["autoease"])
+        ) & interior
         ps, ns = prev_slope, next_slope
-        with np.errstate(divide="ignore", invalid="ignore"):
-            f = np.zeros(n)
-            f[1:-1] = (t[1:-1] - t[:-2]) / (t[2:] - t[:-2])
+        f = np.zeros(n)
+        f[1:-1] = (t[1:-1] - t[:-2]) / (t[2:] - t[:-2])
         g = 0.5 + (f - 0.5) * (1.5 - 2.0 * (f - 0.5) ** 2)
         target = np.where(
-            type_array == "auto",
+            codes == _T["auto"],
             central,
-            np.where(type_array == "automix", (1.0 - f) * ps + f * ns, (1.0 - g) * ps + g * ns),
+            np.where(codes == _T["automix"], (1.0 - f) * ps + f * ns, (1.0 - g) * ps + g * ns),
         )
         flatten = (_sign(ps) != _sign(ns)) | (_sign(target) != _sign(ns))
         limit = np.minimum(3.0 * np.abs(ps), 3.0 * np.abs(ns))
@@ -704,30 +716,28 @@ def _computed_directions(curve: MayaCurve, side: str) -> tuple[FloatArray, Float
         y = np.where(auto_mask, slope * x, y)
 
     # linear: towards the neighbour on this side.
-    linear_mask = type_array == "linear"
-    y = np.where(linear_mask, span_v, y)
+    if _T["linear"] in present:
+        y = np.where(codes == _T["linear"], span_v, y)
 
     # spline (and fixed with no numbers): central slope.
-    spline_mask = np.isin(type_array, ("spline", "fixed"))
-    y = np.where(spline_mask, central * x, y)
+    if present & {_T["spline"], _T["fixed"]}:
+        y = np.where((codes == _T["spline"]) | (codes == _T["fixed"]), central * x, y)
 
     # clamped (reconstructed threshold): spline unless a neighbour is within 0.05.
-    clamped_mask = type_array == "clamped"
-    if np.any(clamped_mask):
+    if _T["clamped"] in present:
         near = np.zeros(n, dtype=bool)
         near[1:] |= np.abs(v[:-1] - v[1:]) < _CLAMPED_THRESHOLD
         near[:-1] |= np.abs(v[1:] - v[:-1]) < _CLAMPED_THRESHOLD
-        y = np.where(clamped_mask, np.where(near, 0.0, central * x), y)
+        y = np.where(codes == _T["clamped"], np.where(near, 0.0, central * x), y)
 
     # plateau (reconstructed): flat at ends and extrema, else no overshoot of neighbours.
-    plateau_mask = type_array == "plateau"
-    if np.any(plateau_mask):
+    if _T["plateau"] in present:
         extremum = np.zeros(n, dtype=bool)
         extremum[1:-1] = (v[1:-1] - v[:-2]) * (v[2:] - v[1:-1]) <= 0.0
         limit = np.minimum(3.0 * np.abs(prev_slope), 3.0 * np.abs(next_slope))
         slope = np.sign(central) * np.minimum(np.abs(central), limit)
         slope = np.where(extremum | ~interior, 0.0, slope)
-        y = np.where(plateau_mask, slope * x, y)
+        y = np.where(codes == _T["plateau"], slope * x, y)
 
     # flat, step, stepnext and auto-type end keys keep y = 0.
     if not curve.weighted:
@@ -759,14 +769,14 @@ def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
     t = curve.seconds
     dt = np.diff(t) if n > 1 else np.ones(1)
     for side in ("in", "out"):
-        x, y = _computed_directions(curve, side)
+        angles = getattr(curve.key_arrays, f"{side}_angles")
+        weights = getattr(curve.key_arrays, f"{side}_weights")
+        x, y = _computed_directions(curve, side, np.isnan(angles))
         span_t = (
             (np.concatenate([dt[:1], dt]) if side == "in" else np.concatenate([dt, dt[-1:]]))
             if n > 1
             else np.ones(1)
         )
-        angles = getattr(curve.key_arrays, f"{side}_angles")
-        weights = getattr(curve.key_arrays, f"{side}_weights")
         has_angle = ~np.isnan(angles)
         has_weight = ~np.isnan(weights) & curve.weighted
         theta = np.radians(np.where(has_angle, angles, 0.0))

@@ -276,5 +276,7 @@ def test_mb_is_refused(tmp_path: Path) -> None:
     """A Maya binary scene is out of scope: a clear FormatError, whatever its bytes."""
     path = tmp_path / "scene.mb"
     path.write_bytes(b"FOR8\x00\x00\x00\x00\x00\x00\x00\x10Maya")
-    with pytest.raises(cv.FormatError, match=r"scene\.mb:@0: Maya binary scenes \(\.mb\) are not supported"):
+    with pytest.raises(
+        cv.FormatError, match=r"scene\.mb:@0: Maya binary scenes \(\.mb\) are not supported"
+    ):
         cv.load(path)

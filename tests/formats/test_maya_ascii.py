@@ -715,3 +715,16 @@ def test_common_shapes_read_as_the_general_code_mutated(
     path.write_bytes(bytes(data))
     fast, general = _both_paths(path, monkeypatch)
     assert fast == general
+
+
+def test_huge_declared_count_fails_before_allocating(tmp_path: Path) -> None:
+    """Found by the fuzz test: `-s 4294967296` asked numpy for 32 GiB (MemoryError)."""
+    path = tmp_path / "huge.ma"
+    path.write_text(
+        'createNode animCurveTU -n "c";\n\tsetAttr -s 4294967296 ".ktv[0:1]"  1 0 2 1;\n'
+    )
+    with pytest.raises(
+        cv.FormatError,
+        match=r"huge\.ma:1: animCurve 'c': key 2 of 4294967296 has no time and value",
+    ):
+        cv.load(path)

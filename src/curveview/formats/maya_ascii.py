@@ -1027,6 +1027,8 @@ class _Reader:
         nodes = self.order
         src = self.src
         counts = np.array([self._key_count(node) for node in nodes], dtype=np.int64)
+        for node, count in zip(nodes, counts.tolist(), strict=True):
+            self._check_keys_covered(node, count)
         offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
         total = int(offsets[-1])
         pieces = []
@@ -1254,6 +1256,23 @@ class _Reader:
             where = f"line {self.src.line(node.stmt)}: animCurve {node.name!r}"
             self.warnings.extend(f"{where}: {message}" for message in warnings)
         return metadata
+
+    def _check_keys_covered(self, node: _Node, count: int) -> None:
+        """Every key needs a time and value: refuse a declared ``-s`` the ``.ktv`` pieces do not fill.
+
+        Checked before any array is allocated, so a header claiming billions of
+        keys fails at once with its line instead of asking for the memory.
+        """
+        covered = 0
+        for piece in sorted(node.pieces.get("ktv", []), key=lambda p: p.lo):
+            if piece.lo > covered:
+                break
+            covered = max(covered, piece.hi + 1)
+        if covered < count:
+            raise self.src.error(
+                node.stmt,
+                f"animCurve {node.name!r}: key {covered} of {count} has no time and value (.ktv)",
+            )
 
     def _key_count(self, node: _Node) -> int:
         """Number of keys: the declared ``-s`` of ``.ktv``, else its highest index + 1."""
