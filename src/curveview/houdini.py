@@ -422,16 +422,21 @@ def _segment_polys(channel: HoudiniChannel) -> kernels.SpanPolys:
         nonlocal value_coeffs
         value_coeffs = np.where(mask[:, None], coeffs, value_coeffs)
 
-    put(names == "constant", np.stack([v0, zeros, zeros, zeros], axis=-1))
-    put(names == "linear", np.stack([v0, dv, zeros, zeros], axis=-1))
-    put(names == "cubic", hermite(s0, s1))
-    chord = np.divide(dv, dt, out=np.zeros(m), where=dt != 0)
-    put(names == "ease", hermite(zeros, zeros))
-    put(names == "easein", hermite(zeros, chord))
-    put(names == "easeout", hermite(chord, zeros))
+    present = set(names.tolist())
+    if "constant" in present:
+        put(names == "constant", np.stack([v0, zeros, zeros, zeros], axis=-1))
+    if "linear" in present:
+        put(names == "linear", np.stack([v0, dv, zeros, zeros], axis=-1))
+    if "cubic" in present:
+        put(names == "cubic", hermite(s0, s1))
+    if present & {"ease", "easein", "easeout"}:
+        chord = np.divide(dv, dt, out=np.zeros(m), where=dt != 0)
+        put(names == "ease", hermite(zeros, zeros))
+        put(names == "easein", hermite(zeros, chord))
+        put(names == "easeout", hermite(chord, zeros))
 
     bez = names == "bezier"
-    if np.any(bez):
+    if "bezier" in present:
         in_acc, out_acc = channel.accels
         norm0 = np.sqrt(1.0 + s0**2)
         norm1 = np.sqrt(1.0 + s1**2)

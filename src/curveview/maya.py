@@ -780,7 +780,11 @@ def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
         has_angle = ~np.isnan(angles)
         has_weight = ~np.isnan(weights) & curve.weighted
         theta = np.radians(np.where(has_angle, angles, 0.0))
-        if curve.weighted:
+        if curve.weighted and (has_angle & has_weight).all():
+            # Every key gives both numbers (fixed tangents): x = 3 W cos θ / fps, y = 3 W sin θ.
+            x = 3.0 * weights * np.cos(theta) / fps
+            y = 3.0 * weights * np.sin(theta)
+        elif curve.weighted:
             # Given angle and weight: x = 3 W cos θ / fps, y = 3 W sin θ.
             both = has_angle & has_weight
             x = np.where(both, 3.0 * weights * np.cos(theta) / fps, x)
@@ -900,10 +904,12 @@ def _correct_regressing(
     a0: FloatArray, b0: FloatArray, p1v: FloatArray, p2v: FloatArray, v0: FloatArray, v1: FloatArray
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Maya's monotonic correction of regressing handles (AnimX ``checkMonotonic``), per span."""
+    if not (((a0 < 0.0) | (a0 > 1.0) | (b0 < 0.0) | (b0 > 1.0)).any()):
+        return a0, b0, p1v, p2v  # every handle inside its span: nothing moves
     a = np.maximum(a0, 0.0)
     b = np.minimum(b0, 1.0)
     need = (a > 1.0) | (b < 0.0)
-    if np.any(need):
+    if need.any():
         x1 = a.copy()
         x2 = np.maximum(1.0 - b, 0.0)
         x1 = np.maximum(x1, 0.0)
