@@ -438,6 +438,19 @@ class XRegions(_ViewItem):
             p.restore()
 
 
+def cache_axes(plot_item: pg.PlotItem) -> None:
+    """Draw the plot's axes (and the grid they carry) from a device-pixel cache.
+
+    With a grid, each axis item covers the whole view, so every partial repaint
+    of the view (a drag) would replay its ticks, grid lines and labels.  Cached,
+    Qt copies the exposed part of a pixmap instead; the cache is redrawn when
+    the axis changes (a pan or zoom, a resize, new labels).
+    """
+    for name in ("left", "bottom", "right", "top"):
+        axis = plot_item.getAxis(name)
+        axis.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+
+
 def path_for(x: FloatArray, y: FloatArray) -> QPainterPath:
     """A QPainterPath through points (NaN breaks it)."""
     return pg.arrayToQPath(np.asarray(x, float), np.asarray(y, float), connect="finite")

@@ -38,7 +38,7 @@ from PySide6.QtGui import QColor, QPen
 from PySide6.QtWidgets import QGraphicsRectItem, QMenu, QWidget
 
 from curveview.gui import theme
-from curveview.gui.items import Markers, PixelCurve
+from curveview.gui.items import Markers, PixelCurve, cache_axes
 from curveview.gui.model import EditorModel
 from curveview.gui.sampling import Sampler
 from curveview.gui.state import MAYA, CurveState
@@ -260,6 +260,7 @@ class CurvePlot(pg.PlotWidget):
         item.setMenuEnabled(False)
         item.showGrid(x=True, y=True, alpha=theme.GRID_ALPHA)
         item.getAxis("left").setWidth(58)
+        cache_axes(item)
         own = theme.package_colour(package)
         other = theme.HOUDINI if package == MAYA else theme.MAYA
         if package == MAYA:

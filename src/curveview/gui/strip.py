@@ -22,7 +22,7 @@ from PySide6.QtGui import QCursor
 from PySide6.QtWidgets import QLabel, QToolTip, QVBoxLayout, QWidget
 
 from curveview.gui import theme
-from curveview.gui.items import PixelCurve, XRegions
+from curveview.gui.items import PixelCurve, XRegions, cache_axes
 from curveview.gui.model import EditorModel
 from curveview.gui.sampling import Sampler
 from curveview.gui.state import reconstructed_notes
@@ -80,6 +80,7 @@ class DifferenceStrip(QWidget):
         item.showGrid(x=True, y=True, alpha=theme.GRID_ALPHA)
         item.setLabel("left", "|Δ|")
         item.getAxis("left").setWidth(58)
+        cache_axes(item)
         item.getAxis("left").enableAutoSIPrefix(False)
         item.setLabel("bottom", "frame")
         self.shading = XRegions(theme.colour(theme.DIFF, theme.SHADE[3]))

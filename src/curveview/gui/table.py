@@ -193,11 +193,12 @@ class KeyTableModel(QAbstractTableModel):
                     self.dataChanged.emit(self.index(r, 0), self.index(r, last), _DISPLAY_ROLES)
                     continue
                 after = self._row(r)
-                cols = [c for c in range(len(COLUMNS)) if before[c] != after[c]]
-                if cols:  # only the cells whose text changed
-                    self.dataChanged.emit(
-                        self.index(r, cols[0]), self.index(r, cols[-1]), _DISPLAY_ROLES
-                    )
+                # Only the cells whose text changed, one by one: a range would repaint
+                # the unchanged cells between them (and the view widens a range's rect).
+                for c in range(len(COLUMNS)):
+                    if before[c] != after[c]:
+                        cell = self.index(r, c)
+                        self.dataChanged.emit(cell, cell, _DISPLAY_ROLES)
 
     def rowCount(self, parent: QModelIndex | QPersistentModelIndex = _ROOT) -> int:
         """One row per key."""
