@@ -47,6 +47,22 @@ def _near_animx_linear_shortcut(curve: cv.MayaCurve) -> bool:
     return bool(np.any(near & ~exact))
 
 
+def test_animx_thirds_shortcut_is_explained() -> None:
+    # Handles at 1/3 + 5e-7 of a 12-frame span: AnimX uses u = s, Houdini solves.
+    third = 12.0 / 3.0 * (1.0 + 1.5e-6)
+    curve = cv.MayaCurve(
+        [
+            cv.MayaKey(1, 0.0, "fixed", "fixed", 0.0, 1.0, 0.0, third),
+            cv.MayaKey(13, 10.0, "fixed", "fixed", 0.0, third, 0.0, 1.0),
+        ],
+        fps=24,
+        weighted=True,
+    )
+    report = cv.compare(curve, cv.to_houdini(curve))
+    assert report.max_abs_error > 1e-9
+    assert {r.code for r in report.reasons} == {"animx_thirds_shortcut"}
+
+
 def keyed_range(curve: cv.MayaCurve) -> np.ndarray:
     return cv.comparison_frames(curve)
 

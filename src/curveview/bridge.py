@@ -272,7 +272,7 @@ class Reason:
     code
         ``non_weighted``, ``regressing_handle``, ``vertical_tangent``,
         ``step_span``, ``stepnext_span``, ``linear_span``, ``infinity``,
-        ``reconstructed_tangent``, ``reconstructed_function``,
+        ``reconstructed_tangent``, ``reconstructed_function``, ``animx_thirds_shortcut``,
         ``unevaluated_expression``, ``untied_value``, ``tangent_mismatch``,
         ``function_mismatch``, ``key_mismatch``.
     message
@@ -665,6 +665,20 @@ def _rel_diff(a: float, b: float) -> float:
     return abs(a - b) / max(1.0, abs(a), abs(b))
 
 
+def _animx_thirds_shortcut(curve: MayaCurve) -> NDArray[np.bool_]:
+    """Per span: weighted Bezier spans on which AnimX's ``u = s`` shortcut is an approximation.
+
+    AnimX evaluates a span as linear in time when its handles are within 1e-6 of
+    one third and two thirds (SEMANTICS §3, step 7); only exactly there is that exact.
+    """
+    if not curve.weighted or len(curve.keys) < 2:
+        return np.zeros(max(len(curve.keys) - 1, 0), dtype=bool)
+    a, b = curve.handle_normalised_times()
+    near = (np.abs(a - 1.0 / 3.0) <= 1e-6) & (np.abs(b - 2.0 / 3.0) <= 1e-6)
+    exact = (np.abs(a - 1.0 / 3.0) <= 1e-12) & (np.abs(b - 2.0 / 3.0) <= 1e-12)
+    return np.asarray(near & ~exact & (curve.span_kinds == SPAN_CURVE))
+
+
 def _segments_needing_detail(
     curve: MayaCurve, channel: HoudiniChannel, keys_match: bool
 ) -> NDArray[np.bool_]:
@@ -678,7 +692,7 @@ def _segments_needing_detail(
         return np.ones(n - 1, dtype=bool)
     tan = curve.tangents
     kinds = curve.span_kinds
-    flag = (kinds != SPAN_CURVE) | curve.regressing
+    flag = (kinds != SPAN_CURVE) | curve.regressing | _animx_thirds_shortcut(curve)
     flag |= np.abs(tan.out_angle[:-1]) >= VERTICAL_LIMIT_DEGREES
     flag |= np.abs(tan.in_angle[1:]) >= VERTICAL_LIMIT_DEGREES
     reconstructed_out = np.array(
@@ -764,6 +778,16 @@ def _curve_segment(
             Reason("linear_span", f"{where}: Maya linear span -> Houdini linear()", exact=True)
         )
     else:
+        if _animx_thirds_shortcut(curve)[i]:
+            a, b = curve.handle_normalised_times()
+            reasons.append(
+                Reason(
+                    "animx_thirds_shortcut",
+                    f"{where}: the handles sit within 1e-6 of a third of the span (at {a[i]:.9g} and "
+                    f"{b[i]:.9g}), where Maya (AnimX) takes the curve parameter to be the time itself; "
+                    "Houdini solves for it exactly, so the two differ by up to about 1e-6 of the span's values",
+                )
+            )
         if curve.regressing[i]:
             a, b = curve.handle_normalised_times()
             parts = []
