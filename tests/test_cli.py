@@ -855,3 +855,22 @@ def test_convert_into_a_missing_folder_is_one_line(
     status, _, err = run(capsys, "convert", str(exact_chn), str(target))
     assert status == 2
     assert "does not exist" in one_error_line(err)
+
+
+def test_missing_xcb_cursor_library_is_one_clear_line(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """On X11 without libxcb-cursor0, Qt 6.5+ aborts the process; curveview says what to install."""
+    import ctypes.util
+
+    monkeypatch.setenv("DISPLAY", ":0")
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.delenv("QT_QPA_PLATFORM", raising=False)
+    real = ctypes.util.find_library
+    monkeypatch.setattr(
+        ctypes.util, "find_library", lambda name: None if name == "xcb-cursor" else real(name)
+    )
+    status, _, err = run(capsys)
+    assert status == 2
+    line = one_error_line(err)
+    assert "libxcb-cursor" in line and "curveview report" in line

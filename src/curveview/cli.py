@@ -465,6 +465,18 @@ def _headless() -> bool:
     return not (env.get("DISPLAY") or env.get("WAYLAND_DISPLAY") or env.get("QT_QPA_PLATFORM"))
 
 
+def _missing_xcb_library() -> str | None:
+    """The X11 library Qt 6.5+ needs and cannot find, when the window would use X11."""
+    env = os.environ
+    if not sys.platform.startswith("linux") or not env.get("DISPLAY") or env.get("WAYLAND_DISPLAY"):
+        return None
+    if env.get("QT_QPA_PLATFORM", "xcb") != "xcb":
+        return None
+    import ctypes.util
+
+    return None if ctypes.util.find_library("xcb-cursor") else "libxcb-cursor.so.0"
+
+
 _NO_WINDOW_HINT = "'curveview report [FILE]' prints the comparison and 'curveview render FILE -o out.png' draws it without a window"
 
 
@@ -483,6 +495,13 @@ def _run_open(args: argparse.Namespace) -> int:
     elif _headless():
         raise CliError(
             f"the window cannot start: no display (DISPLAY is not set); {_NO_WINDOW_HINT}"
+        )
+    missing = _missing_xcb_library()
+    if missing:
+        # Qt would abort the process with a long message; say what to install instead.
+        raise CliError(
+            f"the window cannot start: Qt's X11 plugin needs the system library {missing} "
+            f"(Debian/Ubuntu: apt-get install libxcb-cursor0); {_NO_WINDOW_HINT}"
         )
     try:
         from curveview.gui.app import run
