@@ -861,6 +861,7 @@ def test_missing_xcb_cursor_library_is_one_clear_line(
     capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """On X11 without libxcb-cursor0, Qt 6.5+ aborts the process; curveview says what to install."""
+    import ctypes
     import ctypes.util
 
     monkeypatch.setenv("DISPLAY", ":0")
@@ -870,7 +871,28 @@ def test_missing_xcb_cursor_library_is_one_clear_line(
     monkeypatch.setattr(
         ctypes.util, "find_library", lambda name: None if name == "xcb-cursor" else real(name)
     )
+    monkeypatch.setattr(ctypes, "CDLL", lambda path: None)  # the plugin itself loads
     status, _, err = run(capsys)
     assert status == 2
     line = one_error_line(err)
     assert "libxcb-cursor" in line and "curveview report" in line
+
+
+def test_missing_xcb_plugin_dependency_is_named(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import ctypes
+
+    monkeypatch.setenv("DISPLAY", ":0")
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.delenv("QT_QPA_PLATFORM", raising=False)
+
+    def refuse(path: str) -> None:
+        raise OSError(
+            "libxcb-icccm.so.4: cannot open shared object file: No such file or directory"
+        )
+
+    monkeypatch.setattr(ctypes, "CDLL", refuse)
+    status, _, err = run(capsys)
+    assert status == 2
+    assert "libxcb-icccm.so.4" in one_error_line(err)

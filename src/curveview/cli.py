@@ -466,14 +466,40 @@ def _headless() -> bool:
 
 
 def _missing_xcb_library() -> str | None:
-    """The X11 library Qt 6.5+ needs and cannot find, when the window would use X11."""
+    """What Qt's X11 plugin cannot load (a missing system library), when the window would use X11.
+
+    Qt aborts the whole process with a generic message when its ``xcb`` plugin
+    cannot load; loading the plugin's shared library first names the library
+    that is missing.
+    """
     env = os.environ
     if not sys.platform.startswith("linux") or not env.get("DISPLAY") or env.get("WAYLAND_DISPLAY"):
         return None
     if env.get("QT_QPA_PLATFORM", "xcb") != "xcb":
         return None
+    import ctypes
+    import importlib.util
+
+    spec = importlib.util.find_spec("PySide6")
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    plugin = (
+        Path(next(iter(spec.submodule_search_locations)))
+        / "Qt"
+        / "plugins"
+        / "platforms"
+        / "libqxcb.so"
+    )
+    if not plugin.exists():
+        return None
+    try:
+        ctypes.CDLL(str(plugin))
+    except OSError as error:
+        text = str(error)
+        return text.split(":")[0].strip() if ".so" in text.split(":")[0] else text
     import ctypes.util
 
+    # Qt 6.5+ loads libxcb-cursor at run time, so the plugin loads without it.
     return None if ctypes.util.find_library("xcb-cursor") else "libxcb-cursor.so.0"
 
 
@@ -501,7 +527,8 @@ def _run_open(args: argparse.Namespace) -> int:
         # Qt would abort the process with a long message; say what to install instead.
         raise CliError(
             f"the window cannot start: Qt's X11 plugin needs the system library {missing} "
-            f"(Debian/Ubuntu: apt-get install libxcb-cursor0); {_NO_WINDOW_HINT}"
+            "(on Debian/Ubuntu: apt-get install libxcb-cursor0 libxcb-icccm4 libxcb-keysyms1 "
+            f"libxcb-xkb1 libxkbcommon-x11-0); {_NO_WINDOW_HINT}"
         )
     try:
         from curveview.gui.app import run
