@@ -18,7 +18,16 @@ import numpy as np
 import pyqtgraph as pg
 from numpy.typing import NDArray
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen, QPixmap, QPolygonF
+from PySide6.QtGui import (
+    QBrush,
+    QColor,
+    QPainter,
+    QPainterPath,
+    QPen,
+    QPixmap,
+    QPolygonF,
+    QTransform,
+)
 from PySide6.QtWidgets import QGraphicsItem
 
 FloatArray = NDArray[np.float64]
@@ -26,10 +35,19 @@ _LIMIT = 2.0**24  # device pixels: keeps far-off points from overflowing Qt's fi
 
 
 def _to_device(painter: QPainter, x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
-    tr = painter.transform()
-    px = tr.m11() * x + tr.m21() * y + tr.dx()
-    py = tr.m12() * x + tr.m22() * y + tr.dy()
-    return np.clip(px, -_LIMIT, _LIMIT), np.clip(py, -_LIMIT, _LIMIT)
+    return _map(painter.transform(), x, y)
+
+
+def _map(tr: QTransform, x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """View to device pixels through ``tr``, clipped to the rasteriser's safe range (NaN stays NaN)."""
+    m21, m12 = tr.m21(), tr.m12()
+    # A ViewBox's transform is a scale and a shift: skip the shear terms (small arrays, per-call cost).
+    px = x * tr.m11() + tr.dx() if m21 == 0.0 else tr.m11() * x + m21 * y + tr.dx()
+    py = y * tr.m22() + tr.dy() if m12 == 0.0 else m12 * x + tr.m22() * y + tr.dy()
+    # Ufuncs in place rather than np.clip (its Python wrapper costs more than the work here).
+    np.minimum(np.maximum(px, -_LIMIT, out=px), _LIMIT, out=px)
+    np.minimum(np.maximum(py, -_LIMIT, out=py), _LIMIT, out=py)
+    return px, py
 
 
 class _ViewItem(pg.GraphicsObject):
@@ -143,37 +161,45 @@ class PixelCurve(_ViewItem):
         return self._x, self._y
 
     def paint(self, p: QPainter, opt: object = None, widget: object = None) -> None:
-        """Draw in device pixels (only the exposed part of the view)."""
+        """Draw in device pixels (only the exposed part of the view).
+
+        This runs for every partial repaint (each mouse move of a drag), so it
+        keeps its Python work small: one transform read, sliced arrays, one
+        reusable point buffer drawn once per pass.
+        """
         x, y, group = self._x, self._y, self._group
         if x.size < 2:
             return
+        tr = p.transform()
         rect = self.exposed(opt)
         if rect is not None:
             # A margin of a few device pixels keeps the decimation bins at the edge whole.
-            margin = 3.0 / max(abs(p.transform().m11()), 1e-300)
+            margin = 3.0 / max(abs(tr.m11()), 1e-300)
             left, right = rect.left() - margin, rect.right() + margin
             if not self._pairs:
-                i0 = max(int(np.searchsorted(x, left, side="left")) - 1, 0)
-                i1 = min(int(np.searchsorted(x, right, side="right")) + 1, x.size)
+                i0 = max(int(x.searchsorted(left, side="left")) - 1, 0)
+                i1 = min(int(x.searchsorted(right, side="right")) + 1, x.size)
+                if i1 - i0 < 2:
+                    return
                 x, y = x[i0:i1], y[i0:i1]
             else:
                 x0, x1 = x[0::2], x[1::2]
                 keep = np.repeat((np.maximum(x0, x1) >= left) & (np.minimum(x0, x1) <= right), 2)
                 x, y = x[keep], y[keep]
                 group = None if group is None else group[keep]
-            if x.size < 2:
-                return
-        px, py = _to_device(p, x, y)
+                if x.size < 2:
+                    return
+        px, py = _map(tr, x, y)
         if not self._pairs:
             px, py = decimate(px, py)
+        offsets = _OFFSETS_2PX if self._width >= 2 else _OFFSETS_1PX
         p.save()
         try:
             p.resetTransform()
             p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-            offsets = ((0.0, 0.0), (0.7, 0.0), (0.0, 0.7)) if self._width >= 2 else ((0.0, 0.0),)
             if self._pairs:
                 groups = [(self._pen, slice(None))]
-                if group is not None and np.any(group):
+                if group is not None and group.any():
                     groups = [(self._pen, ~group), (self._pen2, group)]
                 for pen, pick in groups:
                     if px[pick].size < 2:
@@ -186,8 +212,8 @@ class PixelCurve(_ViewItem):
                         p.translate(-dx, -dy)
             else:
                 p.setPen(self._pen)
-                finite = np.isfinite(py)
-                if np.all(finite):
+                # Infinities were clipped to the device limit: only NaN breaks the line.
+                if not np.isnan(py).any():
                     polyline = _polygon(px, py)
                     for dx, dy in offsets:
                         p.translate(dx, dy)
@@ -201,6 +227,11 @@ class PixelCurve(_ViewItem):
                         p.translate(-dx, -dy)
         finally:
             p.restore()
+
+
+_OFFSETS_1PX = ((0.0, 0.0),)
+#: A 2-pixel line as three one-pixel antialiased passes.
+_OFFSETS_2PX = ((0.0, 0.0), (0.7, 0.0), (0.0, 0.7))
 
 
 def _polygon(px: FloatArray, py: FloatArray) -> QPolygonF:
@@ -310,6 +341,7 @@ class Markers(_ViewItem):
         self._style: NDArray[np.intp] = np.zeros(0, np.intp)
         self._frags = pg.Qt.internals.PrimitiveArray(QPainter.PixmapFragment, 10)
         self._reach = max(size for _, size, _, _ in styles) + 4
+        self._scale = np.array([1.0, 1.0, 0.0, 1.0])  # fragment scale x, y, rotation, opacity
 
     def setData(
         self,
@@ -359,19 +391,21 @@ class Markers(_ViewItem):
         x, y = self._x, self._y
         if x.size == 0:
             return
-        ok = np.isfinite(x) & np.isfinite(y)
         rect = self.exposed(opt)
+        tr = p.transform()
         if rect is not None:
-            tr = p.transform()
             mx = self._reach / max(abs(tr.m11()), 1e-300)
             my = self._reach / max(abs(tr.m22()), 1e-300)
-            ok &= (
+            # Comparisons with NaN are false and infinities fall outside: no isfinite pass.
+            ok = (
                 (x >= rect.left() - mx)
                 & (x <= rect.right() + mx)
                 & (y >= rect.top() - my)
                 & (y <= rect.bottom() + my)
             )
-        if not np.any(ok):
+        else:
+            ok = np.isfinite(x) & np.isfinite(y)
+        if not ok.any():
             return
         dpr = (
             float(widget.devicePixelRatioF())
@@ -381,14 +415,15 @@ class Markers(_ViewItem):
         if self._pixmap is None or dpr != self._dpr:
             self._pixmap = self._atlas(dpr)
             self._dpr = dpr
-        px, py = _to_device(p, x[ok], y[ok])
-        style = np.clip(self._style[ok], 0, len(self._styles) - 1)
+            self._scale = np.array([1.0 / dpr, 1.0 / dpr, 0.0, 1.0])
+        px, py = _map(tr, x[ok], y[ok])
+        style = np.minimum(np.maximum(self._style[ok], 0), len(self._styles) - 1)
         self._frags.resize(px.size)
         frags = self._frags.ndarray()
         frags[:, 0] = px
         frags[:, 1] = py
         frags[:, 2:6] = self._sources[style]
-        frags[:, 6:10] = [1.0 / dpr, 1.0 / dpr, 0.0, 1.0]
+        frags[:, 6:10] = self._scale
         # Nothing may raise between save and restore: an unbalanced painter takes Qt down.
         p.save()
         p.resetTransform()

@@ -162,6 +162,7 @@ class Geometry:
     n_keys: int = 0
     shown: NDArray[np.intp] = field(default_factory=lambda: np.zeros(0, np.intp))
     selected_keys: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, bool))
+    crowd: int = -1  # _crowding(key_px), computed on first use (-1: not yet)
 
 
 class HoudiniTimeAxis(pg.AxisItem):
@@ -372,7 +373,9 @@ class CurvePlot(pg.PlotWidget):
             for it in (self.keys, self.handles, self.lines):
                 it.setData(empty, empty, update=update)
             return
-        crowd = _crowding(geo.key_px)
+        if geo.crowd < 0:
+            geo.crowd = _crowding(geo.key_px)
+        crowd = geo.crowd
         style = np.where(geo.selected_keys, 1, (0, 3, 5)[crowd]).astype(np.intp)
         x, y = geo.key_x, geo.key_y
         if self.package != MAYA and state is not None:
@@ -439,10 +442,18 @@ class CurvePlot(pg.PlotWidget):
         width = self.viewport().width()
         x0 = max(min(xs) - pad, 0.0) if math.isfinite(min(xs)) else 0.0
         x1 = min(max(xs) + pad, float(width)) if math.isfinite(max(xs)) else float(width)
-        top_left = self.mapFromScene(QPointF(x0, 0.0))
-        bottom_right = self.mapFromScene(QPointF(x1, 0.0))
+        # Only the ViewBox's rows: it clips what it holds, so the title and axes above
+        # and below it cannot change.
+        box = self.vb.sceneBoundingRect()
+        top_left = self.mapFromScene(QPointF(x0, box.top()))
+        bottom_right = self.mapFromScene(QPointF(x1, box.bottom()))
         self.viewport().update(
-            QRect(top_left.x(), 0, bottom_right.x() - top_left.x() + 1, self.viewport().height())
+            QRect(
+                top_left.x(),
+                top_left.y() - 1,
+                bottom_right.x() - top_left.x() + 1,
+                bottom_right.y() - top_left.y() + 3,
+            )
         )
 
     def set_cursor(self, frame: float) -> None:
@@ -549,7 +560,10 @@ class CurvePlot(pg.PlotWidget):
                 geo.key_py = geo.key_py.copy()
                 geo.key_x[rows] = state.frames[lo : hi + 1]
                 geo.key_y[rows] = self.key_values(state)[lo : hi + 1]
+                before = geo.key_px[rows].copy()
                 geo.key_px[rows], geo.key_py[rows] = vm.to_scene(geo.key_x[rows], geo.key_y[rows])
+                if not np.array_equal(before, geo.key_px[rows]):
+                    geo.crowd = -1  # keys moved in time: their spacing may have changed
         shown = geo.shown
         pick = np.flatnonzero((shown >= a) & (shown <= b))
         if pick.size:

@@ -149,9 +149,18 @@ class DifferenceStrip(QWidget):
             else float(self.plot.width())
         )
         view = self.plot
-        left = view.mapFromScene(QPointF(min(x0, x1) - 3, 0.0)).x()
-        right = view.mapFromScene(QPointF(max(x0, x1) + 3, 0.0)).x()
-        view.viewport().update(QRect(left, 0, right - left + 1, view.viewport().height()))
+        # Only the ViewBox's rows (it clips its items; the axes below cannot change).
+        box = vb.sceneBoundingRect()
+        top_left = view.mapFromScene(QPointF(min(x0, x1) - 3, box.top()))
+        bottom_right = view.mapFromScene(QPointF(max(x0, x1) + 3, box.bottom()))
+        view.viewport().update(
+            QRect(
+                top_left.x(),
+                top_left.y() - 1,
+                bottom_right.x() - top_left.x() + 1,
+                bottom_right.y() - top_left.y() + 3,
+            )
+        )
 
     def redraw_report(self) -> None:
         """Shading, the largest difference and the reconstructed notes, from the comparison report."""
