@@ -473,17 +473,60 @@ class XRegions(_ViewItem):
             p.restore()
 
 
-def cache_axes(plot_item: pg.PlotItem) -> None:
-    """Draw the plot's axes (and the grid they carry) from a device-pixel cache.
+class Axis(pg.AxisItem):
+    """An axis drawn from a device-pixel cache, whose bounding rect is computed once per layout.
 
-    With a grid, each axis item covers the whole view, so every partial repaint
-    of the view (a drag) would replay its ticks, grid lines and labels.  Cached,
-    Qt copies the exposed part of a pixmap instead; the cache is redrawn when
-    the axis changes (a pan or zoom, a resize, new labels).
+    With a grid, an axis item covers the whole view, so every partial repaint
+    of the view (each move of a drag) would replay its ticks, grid lines and
+    labels, and ask for its bounding rect several times (pyqtgraph computes it
+    in Python through the linked view).  Cached, Qt copies the exposed part of
+    a pixmap; the pixmap is redrawn when the axis changes (a pan or zoom, a
+    resize, new labels), and the bounding rect when the axis's or its view's
+    geometry, the grid or the tick style change.
     """
-    for name in ("left", "bottom", "right", "top"):
-        axis = plot_item.getAxis(name)
-        axis.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+
+    def __init__(self, orientation: str, **kwargs: object) -> None:
+        super().__init__(orientation, **kwargs)
+        self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+        self._bounds_key: tuple[object, ...] | None = None
+        self._bounds = QRectF()
+
+    def boundingRect(self) -> QRectF:
+        """pyqtgraph's bounding rect, kept while what it depends on is unchanged."""
+        view = self.linkedView()
+        key = (
+            self.geometry(),
+            None if view is None else view.geometry(),
+            self.grid,
+            self.style["hideOverlappingLabels"],
+            self.style["tickLength"],
+        )
+        if key != self._bounds_key:
+            self._bounds = QRectF(super().boundingRect())
+            self._bounds_key = key
+        return QRectF(self._bounds)
+
+
+def axes(**extra: pg.AxisItem) -> dict[str, pg.AxisItem]:
+    """A plot's left and bottom axes as :class:`Axis` items (``extra`` replaces some of them).
+
+    Only these two: pyqtgraph shows every axis it is given.
+    """
+    out: dict[str, pg.AxisItem] = {name: Axis(name) for name in ("left", "bottom")}
+    out.update(extra)
+    return out
+
+
+class BoundsCache:
+    """Mixin for a ViewBox: its bounding rect (asked for each child it clips, on every paint) kept per geometry."""
+
+    def boundingRect(self) -> QRectF:
+        """The ViewBox's bounding rect for its current geometry."""
+        geometry = self.geometry()  # type: ignore[attr-defined]
+        if geometry != getattr(self, "_bounds_geometry", None):
+            self._bounds = QRectF(super().boundingRect())  # type: ignore[misc]
+            self._bounds_geometry = QRectF(geometry)
+        return QRectF(self._bounds)
 
 
 def path_for(x: FloatArray, y: FloatArray) -> QPainterPath:

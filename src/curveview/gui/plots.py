@@ -38,7 +38,7 @@ from PySide6.QtGui import QColor, QPen
 from PySide6.QtWidgets import QGraphicsRectItem, QMenu, QWidget
 
 from curveview.gui import theme
-from curveview.gui.items import Markers, PixelCurve, cache_axes
+from curveview.gui.items import Axis, BoundsCache, Markers, PixelCurve, axes
 from curveview.gui.model import EditorModel
 from curveview.gui.sampling import Sampler
 from curveview.gui.state import MAYA, CurveState
@@ -165,7 +165,7 @@ class Geometry:
     crowd: int = -1  # _crowding(key_px), computed on first use (-1: not yet)
 
 
-class HoudiniTimeAxis(pg.AxisItem):
+class HoudiniTimeAxis(Axis):
     """Houdini's time axis: ticks at round seconds, labelled ``(F - 1) / fps``; or plain frames."""
 
     def __init__(self, fps: float = 24.0, mode: str = "seconds") -> None:
@@ -201,7 +201,7 @@ class HoudiniTimeAxis(pg.AxisItem):
         return [f"{(v - 1.0) / self.fps:.{decimals}f}" for v in values]
 
 
-class EditViewBox(pg.ViewBox):
+class EditViewBox(BoundsCache, pg.ViewBox):
     """A ViewBox whose mouse handling belongs to its :class:`CurvePlot` (editing first, then navigation)."""
 
     def __init__(self) -> None:
@@ -246,7 +246,7 @@ class CurvePlot(pg.PlotWidget):
     ) -> None:
         self.vb = EditViewBox()
         self.time_axis = HoudiniTimeAxis() if package != MAYA else None
-        axis_items = {"bottom": self.time_axis} if self.time_axis is not None else None
+        axis_items = axes(bottom=self.time_axis) if self.time_axis is not None else axes()
         super().__init__(
             parent=parent, viewBox=self.vb, axisItems=axis_items, background=theme.PLOT_BACKGROUND
         )
@@ -261,7 +261,6 @@ class CurvePlot(pg.PlotWidget):
         item.setMenuEnabled(False)
         item.showGrid(x=True, y=True, alpha=theme.GRID_ALPHA)
         item.getAxis("left").setWidth(58)
-        cache_axes(item)
         own = theme.package_colour(package)
         other = theme.HOUDINI if package == MAYA else theme.MAYA
         if package == MAYA:
@@ -604,56 +603,57 @@ class CurvePlot(pg.PlotWidget):
         return selected
 
     def _handles(self, state: CurveState, keys: NDArray[np.intp], vm: ViewMap) -> tuple:
+        """Screen geometry of the in handles of ``keys`` then their out handles (both sides in one pass)."""
         fps = state.fps
+        k = keys.size
         frames = state.frames[keys]
         m_in, m_out, h_in, h_out = state.handle_active(keys)
+        sign = np.ones(2 * k)
+        sign[:k] = -1.0  # in handles point back in time
         if self.package == MAYA:
-            in_t = np.radians(state.maya_in_angle[keys])
-            out_t = np.radians(state.maya_out_angle[keys])
-            dirs = (-np.cos(in_t), -np.sin(in_t), np.cos(out_t), np.sin(out_t))
-            lengths = (state.maya_in_weight[keys], state.maya_out_weight[keys])
-            anchors = (state.maya_values[keys], state.maya_values[keys])
-            active = (m_in, m_out)
+            angle = np.radians(
+                np.concatenate([state.maya_in_angle[keys], state.maya_out_angle[keys]])
+            )
+            ux, uy = sign * np.cos(angle), sign * np.sin(angle)
+            lengths = np.concatenate([state.maya_in_weight[keys], state.maya_out_weight[keys]])
+            values = state.maya_values[keys]
+            anchors = np.concatenate([values, values])
+            active = np.concatenate([m_in, m_out])
         else:
-            si, so = state.h_in_slope[keys], state.h_out_slope[keys]
-            ni, no = np.sqrt(1.0 + si**2), np.sqrt(1.0 + so**2)
+            slope = np.concatenate([state.h_in_slope[keys], state.h_out_slope[keys]])
             # Direction in (frames, value) and length in (frames, value) of A (1, S)/sqrt(1+S^2) seconds.
-            di = np.hypot(fps, si)
-            do = np.hypot(fps, so)
-            dirs = (-fps / di, -si / di, fps / do, so / do)
-            lengths = (state.h_in_accel[keys] / ni * di, state.h_out_accel[keys] / no * do)
-            anchors = (state.h_in_values[keys], state.h_values[keys])
-            active = (h_in, h_out)
-        out: list[list[FloatArray]] = [[] for _ in range(10)]
-        for side in (0, 1):
-            ux, uy = dirs[2 * side], dirs[2 * side + 1]
-            # Unit direction on screen and the handle's true screen length.
-            pxv, pyv = ux * vm.sx, uy * vm.sy
-            norm = np.hypot(pxv, pyv)
-            norm = np.where(norm > 0, norm, 1.0)
-            true_px = lengths[side] * norm
-            shown = display_length(true_px)
-            ax_, ay_ = vm.to_scene(frames, anchors[side])
-            hpx = ax_ + pxv / norm * shown
-            hpy = ay_ + pyv / norm * shown
-            hx, hy = vm.to_view(hpx, hpy)
-            lengthened = ~(np.isfinite(true_px) & (true_px >= 2.0 * MIN_HANDLE_PX))
-            for j, arr in enumerate(
-                (
-                    keys,
-                    np.full(keys.shape, side, np.int8),
-                    active[side],
-                    lengthened,
-                    frames,
-                    anchors[side],
-                    hpx,
-                    hpy,
-                    hx,
-                    hy,
-                )
-            ):
-                out[j].append(np.asarray(arr))
-        return tuple(np.concatenate(parts) for parts in out)
+            d = np.hypot(fps, slope)
+            ux, uy = sign * (fps / d), sign * (slope / d)
+            accel = np.concatenate([state.h_in_accel[keys], state.h_out_accel[keys]])
+            lengths = accel / np.sqrt(1.0 + slope**2) * d
+            anchors = np.concatenate([state.h_in_values[keys], state.h_values[keys]])
+            active = np.concatenate([h_in, h_out])
+        # Unit direction on screen and the handle's true screen length.
+        pxv, pyv = ux * vm.sx, uy * vm.sy
+        norm = np.hypot(pxv, pyv)
+        norm = np.where(norm > 0, norm, 1.0)
+        true_px = lengths * norm
+        shown = display_length(true_px)
+        frames2 = np.concatenate([frames, frames])
+        ax_, ay_ = vm.to_scene(frames2, anchors)
+        hpx = ax_ + pxv / norm * shown
+        hpy = ay_ + pyv / norm * shown
+        hx, hy = vm.to_view(hpx, hpy)
+        lengthened = ~(np.isfinite(true_px) & (true_px >= 2.0 * MIN_HANDLE_PX))
+        side = np.ones(2 * k, np.int8)
+        side[:k] = 0
+        return (
+            np.concatenate([keys, keys]),
+            side,
+            active,
+            lengthened,
+            frames2,
+            anchors,
+            hpx,
+            hpy,
+            hx,
+            hy,
+        )
 
     # -- hit-testing ------------------------------------------------------------------------
 

@@ -22,7 +22,7 @@ from PySide6.QtGui import QCursor
 from PySide6.QtWidgets import QLabel, QToolTip, QVBoxLayout, QWidget
 
 from curveview.gui import theme
-from curveview.gui.items import PixelCurve, XRegions, cache_axes
+from curveview.gui.items import BoundsCache, PixelCurve, XRegions, axes
 from curveview.gui.model import EditorModel
 from curveview.gui.sampling import Sampler
 from curveview.gui.state import reconstructed_notes
@@ -32,7 +32,7 @@ from curveview.gui.state import reconstructed_notes
 MIN_TOP_FRACTION = 1e-4
 
 
-class _StripViewBox(pg.ViewBox):
+class _StripViewBox(BoundsCache, pg.ViewBox):
     def __init__(self, strip: DifferenceStrip) -> None:
         super().__init__(enableMenu=False)
         self.strip = strip
@@ -73,14 +73,15 @@ class DifferenceStrip(QWidget):
         self.readout.setContentsMargins(8, 0, 8, 2)
         self.readout.setStyleSheet("color: #AFAFAF;")
         self.vb = _StripViewBox(self)
-        self.plot = pg.PlotWidget(viewBox=self.vb, background=theme.PLOT_BACKGROUND)
+        self.plot = pg.PlotWidget(
+            viewBox=self.vb, axisItems=axes(), background=theme.PLOT_BACKGROUND
+        )
         item = self.plot.getPlotItem()
         item.hideButtons()
         item.setMenuEnabled(False)
         item.showGrid(x=True, y=True, alpha=theme.GRID_ALPHA)
         item.setLabel("left", "|Δ|")
         item.getAxis("left").setWidth(58)
-        cache_axes(item)
         item.getAxis("left").enableAutoSIPrefix(False)
         item.setLabel("bottom", "frame")
         self.shading = XRegions(theme.colour(theme.DIFF, theme.SHADE[3]))
