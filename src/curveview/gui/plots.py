@@ -421,20 +421,22 @@ class CurvePlot(pg.PlotWidget):
         new = self._geometry
         assert new is not None
         vm = new.vm
-        xs = []
-        if a <= 0:
-            xs.append(-math.inf)
-        else:
-            xs.append(float(vm.to_scene(state.frames[a : a + 1], np.zeros(1))[0][0]))
-        if b >= n - 1:
-            xs.append(math.inf)
-        else:
-            xs.append(float(vm.to_scene(state.frames[b : b + 1], np.zeros(1))[0][0]))
+        # Scene x of F_a and F_b (as ViewMap.to_scene), then of keys a..b and their handles,
+        # before and after the edit.
+        xs = [
+            -math.inf if a <= 0 else vm.ox + float(state.frames[a]) * vm.sx,
+            math.inf if b >= n - 1 else vm.ox + float(state.frames[b]) * vm.sx,
+        ]
         for geo in (old, new):
-            k = (geo.keys >= a) & (geo.keys <= b)
-            h = (geo.handle_key >= a) & (geo.handle_key <= b)
-            xs.extend(geo.key_px[k].tolist())
-            xs.extend(geo.handle_px[h].tolist())
+            if geo.keys.size:
+                # Geometry keys are consecutive: keys a..b are a slice of them.
+                i0 = int(geo.keys[0])
+                rows = geo.key_px[max(a - i0, 0) : max(b - i0 + 1, 0)]
+                if rows.size:
+                    xs.extend((float(rows.min()), float(rows.max())))
+            h = geo.handle_px[(geo.handle_key >= a) & (geo.handle_key <= b)]
+            if h.size:
+                xs.extend((float(h.min()), float(h.max())))
         if state.folds_time:
             xs.extend([-math.inf, math.inf])
         pad = theme.KEY_SIZE + 4

@@ -688,14 +688,24 @@ _KEY_ARRAYS = (
 )
 
 
+def changed_keys(
+    old: CurveState, new: CurveState, r0: int, r1: int, names: Sequence[str] = _KEY_ARRAYS
+) -> NDArray[np.bool_]:
+    """Which keys ``r0..r1`` differ between two states in any of the per-key arrays ``names``.
+
+    NaN equals NaN here.  The arrays' slices are stacked so that the
+    comparison is a few array operations whatever the number of arrays.
+    """
+    x = np.array([getattr(old, name)[r0 : r1 + 1] for name in names])
+    y = np.array([getattr(new, name)[r0 : r1 + 1] for name in names])
+    same = (x == y) | (np.isnan(x) & np.isnan(y))
+    return ~same.all(axis=0)
+
+
 def _dirty_range(old: CurveState, new: CurveState, r0: int, r1: int) -> tuple[int, int]:
     """Keys ``a..b`` whose spans can evaluate differently: around every key (or span) that changed."""
     n = new.n_keys
-    changed = np.zeros(r1 - r0 + 1, dtype=bool)
-    for name in _KEY_ARRAYS:
-        x = getattr(old, name)[r0 : r1 + 1]
-        y = getattr(new, name)[r0 : r1 + 1]
-        changed |= ~((x == y) | (np.isnan(x) & np.isnan(y)))
+    changed = changed_keys(old, new, r0, r1)
     kinds_old = old.maya_kinds[max(r0 - 1, 0) : r1 + 1]
     kinds_new = new.maya_kinds[max(r0 - 1, 0) : r1 + 1]
     functions_changed = (

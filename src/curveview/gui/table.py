@@ -41,7 +41,14 @@ from PySide6.QtWidgets import (
 from curveview.convert import ratio_from_accel
 from curveview.gui import theme
 from curveview.gui.model import EditError, EditorModel, segment_seconds
-from curveview.gui.state import HOUDINI, MAYA, CurveState, function_label, tangent_type_label
+from curveview.gui.state import (
+    HOUDINI,
+    MAYA,
+    CurveState,
+    changed_keys,
+    function_label,
+    tangent_type_label,
+)
 from curveview.houdini import FUNCTIONS
 from curveview.maya import TANGENT_TYPES
 
@@ -104,10 +111,7 @@ _ROW_ARRAYS = (
 
 def changed_rows(old: CurveState, new: CurveState, a: int, b: int) -> list[tuple[int, int]]:
     """Runs ``(lo, hi)`` of rows in ``a..b`` whose shown numbers or types differ between two states."""
-    changed = np.zeros(b - a + 1, dtype=bool)
-    for name in _ROW_ARRAYS:
-        x, y = getattr(old, name)[a : b + 1], getattr(new, name)[a : b + 1]
-        changed |= ~((x == y) | (np.isnan(x) & np.isnan(y)))
+    changed = changed_keys(old, new, a, b, _ROW_ARRAYS)
     for i in range(a, b + 1):
         if not changed[i - a] and (
             old.maya.keys[i] != new.maya.keys[i] or old.houdini.keys[i] != new.houdini.keys[i]
