@@ -14,6 +14,8 @@ view (data) coordinates; it never holds curve keys, only what to draw.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pyqtgraph as pg
 from numpy.typing import NDArray
@@ -31,6 +33,7 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import QGraphicsItem
 
 FloatArray = NDArray[np.float64]
+_DECIMATE_MIN = 64  # fewer points are drawn as they are
 _LIMIT = 2.0**24  # device pixels: keeps far-off points from overflowing Qt's fixed-point rasteriser
 
 
@@ -189,10 +192,12 @@ class PixelCurve(_ViewItem):
                 group = None if group is None else group[keep]
                 if x.size < 2:
                     return
+        offsets = _OFFSETS_2PX if self._width >= 2 else _OFFSETS_1PX
+        if not self._pairs and self._paint_sparse(p, tr, x, y, offsets):
+            return
         px, py = _map(tr, x, y)
         if not self._pairs:
             px, py = decimate(px, py)
-        offsets = _OFFSETS_2PX if self._width >= 2 else _OFFSETS_1PX
         p.save()
         try:
             p.resetTransform()
@@ -228,6 +233,53 @@ class PixelCurve(_ViewItem):
         finally:
             p.restore()
 
+    def _paint_sparse(
+        self,
+        p: QPainter,
+        tr: QTransform,
+        x: FloatArray,
+        y: FloatArray,
+        offsets: tuple[tuple[float, float], ...],
+    ) -> bool:
+        """Draw a polyline that needs no decimation or gap, mapped straight into its QPolygonF.
+
+        The common case of a partial repaint (a few dozen samples).  Returns
+        False, drawing nothing, when the general path must draw (dense
+        samples, NaN gaps, a sheared transform); the result is the same either way.
+        """
+        if tr.m12() != 0.0 or tr.m21() != 0.0:
+            return False
+        sx, sy, ox, oy = tr.m11(), tr.m22(), tr.dx(), tr.dy()
+        n = x.size
+        if n >= _DECIMATE_MIN:
+            # decimate()'s test, on the end points as _map() places them.
+            a = min(max(float(x[0]) * sx + ox, -_LIMIT), _LIMIT)
+            b = min(max(float(x[-1]) * sx + ox, -_LIMIT), _LIMIT)
+            span = b - a
+            if not math.isfinite(span) or n > 2.5 * max(span, 1.0):
+                return False
+        if np.isnan(y).any():
+            return False
+        polygon = pg.functions.create_qpolygonf(n)
+        view = pg.functions.ndarray_from_qpolygonf(polygon)
+        view[:, 0] = x
+        view[:, 1] = y
+        view *= (sx, sy)
+        view += (ox, oy)
+        np.minimum(np.maximum(view, -_LIMIT, out=view), _LIMIT, out=view)
+        p.save()
+        try:
+            p.resetTransform()
+            p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            p.setPen(self._pen)
+            for dx, dy in offsets:
+                p.translate(dx, dy)
+                p.drawPolyline(polygon)
+                p.translate(-dx, -dy)
+        finally:
+            p.restore()
+        return True
+
 
 _OFFSETS_1PX = ((0.0, 0.0),)
 #: A 2-pixel line as three one-pixel antialiased passes.
@@ -262,7 +314,7 @@ def decimate(px: FloatArray, py: FloatArray) -> tuple[FloatArray, FloatArray]:
     far fewer segments; spikes of one sample survive.  ``px`` must be sorted.
     """
     n = px.size
-    if n < 64:
+    if n < _DECIMATE_MIN:
         return px, py
     span = px[-1] - px[0]
     if not np.isfinite(span) or n <= 2.5 * max(span, 1.0):
