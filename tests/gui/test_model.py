@@ -349,3 +349,14 @@ def test_houdini_document_handles(qapp) -> None:  # type: ignore[no-untyped-def]
     assert state.houdini.keys[1].in_slope == pytest.approx(slope, rel=1e-12)
     assert state.houdini.keys[1].in_accel == pytest.approx(accel, rel=1e-12)
     assert state.maya_in_angle[1] == pytest.approx(angle, abs=1e-9)
+
+
+def test_curve_list_labels_put_the_attribute_first() -> None:
+    from curveview.gui.docks import curve_list_label
+
+    assert curve_list_label("GBL_RT.translateX", 4) == "translateX  —  GBL_RT  (4 keys)"
+    assert (
+        curve_list_label("pCube1.Lcl Translation.X", 1) == "Lcl Translation.X  —  pCube1  (1 key)"
+    )
+    assert curve_list_label("obj/geo1/sphere2/tx", 3) == "tx  —  obj/geo1/sphere2  (3 keys)"
+    assert curve_list_label("", 0) == "(unnamed)  (0 keys)"

@@ -37,6 +37,23 @@ from curveview.gui.state import RECONSTRUCTED_CODES, source_kind
 _ROOT = QModelIndex()  # the invisible root, as Qt's default parent
 
 
+def curve_list_label(name: str, n_keys: int) -> str:
+    """The curve list's text: the attribute or parameter first, then its node, then the key count.
+
+    Eliding a narrow list then keeps what tells curves apart (``translateX`` vs
+    ``translateY`` of one node, ``tx`` vs ``ty`` of one Houdini node).  The
+    package is the text's colour, and the tooltip has the full name.
+    """
+    name = name or "(unnamed)"
+    count = f"{n_keys} key{'s' if n_keys != 1 else ''}"
+    node, sep, leaf = name.rpartition("/")
+    if not sep:
+        node, sep, leaf = name.partition(".")  # Maya node.attr (an attr may hold dots itself)
+    if sep and node and leaf:
+        return f"{leaf}  —  {node}  ({count})"
+    return f"{name}  ({count})"
+
+
 class CurveListModel(QAbstractListModel):
     """The document's curves: name, package and key count."""
 
@@ -56,21 +73,12 @@ class CurveListModel(QAbstractListModel):
     def data(
         self, index: QModelIndex | QPersistentModelIndex, role: int = Qt.ItemDataRole.DisplayRole
     ) -> Any:
-        """``name  (Maya, 12 keys)``."""
+        """See :func:`curve_list_label`."""
         if not index.isValid():
             return None
         curve = self.model.sources[index.row()]
         if role == Qt.ItemDataRole.DisplayRole:
-            kind = "Maya" if source_kind(curve) == "maya" else "Houdini"
-            name = curve.name or "(unnamed)"
-            parent, _, leaf = name.rpartition("/")
-            count = f"{len(curve.keys)} key{'s' if len(curve.keys) != 1 else ''}"
-            # Houdini paths: the parameter first, so eliding keeps what tells channels apart.
-            return (
-                f"{leaf}  —  {parent}  ({count}, {kind})"
-                if parent
-                else f"{name}  ({count}, {kind})"
-            )
+            return curve_list_label(curve.name, len(curve.keys))
         if role == Qt.ItemDataRole.ForegroundRole:
             return QColor(theme.package_colour(source_kind(curve)))
         if role == Qt.ItemDataRole.ToolTipRole:
