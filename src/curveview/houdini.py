@@ -308,11 +308,11 @@ class HoudiniChannel:
         post = flat > t_last
         inside = ~(pre | post)
         out = np.empty(flat.shape, dtype=np.float64)
-        if np.any(inside):
+        if inside.any():
             out[inside] = self._evaluate_inside(flat[inside])
-        if np.any(pre):
+        if pre.any():
             out[pre] = self._extrapolate(flat[pre], self.before, True)
-        if np.any(post):
+        if post.any():
             out[post] = self._extrapolate(flat[post], self.after, False)
         if self.last_expression_unevaluated:
             out[np.ones(flat.shape, dtype=bool) if n == 1 else flat >= t_last] = np.nan
@@ -327,11 +327,11 @@ class HoudiniChannel:
             out = kernels.eval_sorted(self._polys, times, t)
         else:
             span = np.searchsorted(times, t, side="right") - 1
-            np.clip(span, 0, n - 2, out=span)
+            np.minimum(np.maximum(span, 0, out=span), n - 2, out=span)
             out = kernels.eval_spans(self._polys, span, t)
         # At the last key there is no segment to start: its own value.
         at_end = t >= times[-1]
-        if np.any(at_end):
+        if at_end.any():
             out[at_end] = self.values[-1]
         return out
 
@@ -351,7 +351,7 @@ class HoudiniChannel:
         if length == 0.0:
             return np.full(t.shape, last_value)
         tau, k = kernels.fold_time(t, t_first, t_last, mode == "oscillate", is_pre)
-        np.clip(tau, t_first, t_last, out=tau)
+        np.minimum(np.maximum(tau, t_first, out=tau), t_last, out=tau)
         folded = self._evaluate_inside(tau)
         if mode == "cycleoffset":
             offset = k * (last_value - self.values[0])

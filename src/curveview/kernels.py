@@ -76,7 +76,7 @@ class SpanPolys:
         m = self.t0.shape[0]
         table = np.tile(np.linspace(0.0, 1.0, TABLE_INTERVALS + 1), (m, 1))
         solve = ~self.identity
-        if np.any(solve):
+        if solve.any():
             table[solve] = build_table(self.a1[solve], self.a2[solve], self.a3[solve])
         return table
 
@@ -195,7 +195,7 @@ def solve_time(
         which always converges on a monotonic cubic.
     """
     u, bad = newton_time(a1, a2, a3, s, u_guess, newton_steps)
-    if np.any(bad):
+    if bad.any():
         pick = (lambda c: c[bad]) if np.ndim(a1) else (lambda c: c)
         u[bad] = _solve_bisect(pick(a1), pick(a2), pick(a3), s[bad])
     return u
@@ -252,7 +252,7 @@ def eval_spans(polys: SpanPolys, span: NDArray[np.intp], seconds: FloatArray) ->
         u = s
         if not polys.all_identity:
             solve = ~polys.identity.take(idx)
-            if np.any(solve):
+            if solve.any():
                 sub = idx[solve]
                 s_sub = np.clip(s[solve], 0.0, 1.0)
                 # Few samples per span on this path: start from u = s rather than build tables.
@@ -300,7 +300,7 @@ def eval_sorted(polys: SpanPolys, key_seconds: FloatArray, seconds: FloatArray) 
             u, bad = newton_time(
                 polys.a1[i], polys.a2[i], polys.a3[i], s, _table_guess(polys.table[i], s)
             )
-            if np.any(bad):
+            if bad.any():
                 where = np.flatnonzero(bad)
                 retry_index.append(where + lo)
                 retry_span.append(np.full(where.size, i, dtype=np.intp))
@@ -347,7 +347,7 @@ def make_polys(
         c2=c2,
         c3=c3,
         identity=np.ascontiguousarray(identity),
-        all_identity=bool(np.all(identity)),
+        all_identity=bool(identity.all()),
     )
 
 
@@ -358,7 +358,7 @@ def should_use_sorted(n_samples: int, n_spans: int) -> bool:
 
 def is_sorted(seconds: FloatArray) -> bool:
     """True when the samples are in non-decreasing order."""
-    return seconds.size < 2 or bool(np.all(seconds[1:] >= seconds[:-1]))
+    return seconds.size < 2 or bool((seconds[1:] >= seconds[:-1]).all())
 
 
 def fold_time(

@@ -181,7 +181,7 @@ class KeyArrays:
                 )
 
         def first(bad: NDArray[np.bool_], what: str) -> None:
-            if np.any(bad):
+            if bad.any():
                 i = int(np.argmax(bad))
                 raise ValueError(f"{where}: key {i} (frame {self.frames[i]:g}): {what}")
 
@@ -365,7 +365,7 @@ class MayaCurve:
             keys: Sequence[MayaKey] = self.keys
             frames = self.keys.arrays.frames
             bad = ~(frames[1:] > frames[:-1])
-            if np.any(bad):
+            if bad.any():
                 i = int(np.argmax(bad)) + 1
                 raise ValueError(
                     f"curve {self.name!r}: keys out of time order: key {i} at frame {frames[i]:g} "
@@ -543,7 +543,7 @@ class MayaCurve:
             (pre, self.pre_infinity, True),
             (post, self.post_infinity, False),
         ):
-            if np.any(mask):
+            if mask.any():
                 out[mask] = self._evaluate_infinity(flat[mask], mode, is_pre)
         return out.reshape(shape)
 
@@ -564,13 +564,13 @@ class MayaCurve:
             return result
         # The span whose left key is at or before t.
         span = np.searchsorted(times, t, side="right") - 1
-        np.clip(span, 0, n - 2, out=span)
+        np.minimum(np.maximum(span, 0, out=span), n - 2, out=span)
         result = kernels.eval_spans(self._polys, span, t)
         near_left = np.abs(t - times[span]) <= _TIME_EPS
         near_right = np.abs(times[span + 1] - t) <= _TIME_EPS
-        if np.any(near_left):
+        if near_left.any():
             result[near_left] = values[span[near_left]]
-        if np.any(near_right):
+        if near_right.any():
             result[near_right] = values[span[near_right] + 1]
         return result
 
@@ -592,7 +592,7 @@ class MayaCurve:
         tau, k = kernels.fold_time(t, t_first, t_last, mode == "oscillate", is_pre)
         ticks = tau * MAYA_TICKS_PER_SECOND
         tau = np.copysign(np.floor(np.abs(ticks) + 0.5), ticks) / MAYA_TICKS_PER_SECOND
-        np.clip(tau, t_first, t_last, out=tau)
+        np.minimum(np.maximum(tau, t_first, out=tau), t_last, out=tau)
         folded = self._evaluate_inside(tau)
         if mode == "cycle_relative":
             offset = k * (values[-1] - values[0])
@@ -680,7 +680,7 @@ def _computed_directions(
         span_v = np.concatenate([dv, dv[-1:]])
     x = span_t
     y = np.zeros(n)
-    if not np.any(needed):
+    if not needed.any():
         return x, y
     present = set(np.unique(codes[needed]).tolist())
     # Slopes of the spans before and after each key (end keys copy their one span).
@@ -883,7 +883,7 @@ def _span_polys(curve: MayaCurve) -> kernels.SpanPolys:
     step = kinds == SPAN_STEP
     stepnext = kinds == SPAN_STEPNEXT
     special = linear | step | stepnext
-    if np.any(special):
+    if special.any():
         zeros = np.zeros(m)
         value_coeffs = np.where(
             linear[:, None], np.stack([v0, dv, zeros, zeros], axis=-1), value_coeffs
