@@ -60,9 +60,6 @@ EXIT_ERROR = 2
 #: a real difference (a wrong accel, a stepnext span) is visible at 1e-3 and above.
 DEFAULT_TOLERANCE = 1e-6
 
-#: ``check``'s reason code for a curve with no difference to show (NaN everywhere: one
-#: side, e.g. a Houdini expression, is not evaluated) and no segment reason for it.
-NOT_EVALUATED = "not_evaluated"
 
 #: ``check`` always shows a progress bar on stderr from this many files on.
 PROGRESS_ALWAYS_FILES = 20
@@ -850,10 +847,6 @@ def _check_entry(curve: Curve, package: str, report: Report, tolerance: float) -
     for reason in report.reasons:
         if not reason.exact and reason.code not in codes:
             codes.append(reason.code)
-    if not codes and not math.isfinite(report.max_abs_error):
-        # No segment explains it (e.g. a one-key channel driven by an expression):
-        # one side was not evaluated anywhere.
-        codes.append(NOT_EVALUATED)
     return {
         "name": curve.name,
         "package": package,

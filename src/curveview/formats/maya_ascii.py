@@ -166,7 +166,6 @@ _TRUE_WORDS = frozenset({"yes", "true", "on", "1"})
 _FALSE_WORDS = frozenset({"no", "false", "off", "0"})
 
 _BATCH_BYTES = 8 << 20  # number text converted by one numpy call
-_KEY_CHUNK = 1 << 16  # keys built per chunk (bounds the temporary lists)
 
 # -- scanning ------------------------------------------------------------------
 
