@@ -3,7 +3,8 @@
 ``../shared`` (the spec, conformance cases and corpus) sits beside the clone in
 CI, but not in a user's clone: every test that needs it takes the ``shared``
 fixture (or ``corpus``/``conformance_cases``), which skips cleanly when it is
-missing.
+missing.  No corpus file is copied into the project: tests that need a small
+file of their own write it into ``tmp_path``.
 """
 
 from __future__ import annotations
@@ -20,7 +21,6 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 REPO = Path(__file__).resolve().parent.parent
 SHARED = Path(os.environ.get("CURVEVIEW_SHARED", REPO.parent / "shared"))
-DATA = Path(__file__).resolve().parent / "data"
 
 
 @pytest.fixture(scope="session")
@@ -42,9 +42,3 @@ def conformance_cases(shared: Path) -> list[dict[str, Any]]:
     """The 300 AnimX conformance cases."""
     with open(shared / "conformance" / "maya_animx_cases.json", encoding="utf-8") as handle:
         return json.load(handle)["cases"]  # type: ignore[no-any-return]
-
-
-@pytest.fixture()
-def data_dir() -> Path:
-    """``tests/data``: small fixtures shipped with the project (see tests/data/PROVENANCE.md)."""
-    return DATA
