@@ -654,37 +654,31 @@ def _sign(x: FloatArray) -> FloatArray:
 
 
 _T = _TYPE_INDEX
+_AUTO_CODES = (_T["auto"], _T["automix"], _T["autoease"])
 
 
 def _computed_directions(
-    curve: MayaCurve, side: str, needed: NDArray[np.bool_]
+    curve: MayaCurve,
+    codes: NDArray[np.int8],
+    needed: NDArray[np.bool_],
+    span_t: FloatArray,
+    span_v: FloatArray,
 ) -> tuple[FloatArray, FloatArray]:
-    """Tangent vectors (seconds, value) each key would get from its type on ``side``.
+    """Tangent vectors (seconds, value) the keys would get from their types, both sides at once.
 
-    Only keys in ``needed`` (those without an explicit angle) get a meaningful
-    direction; the rest keep a flat placeholder, which the caller overwrites.
+    Arrays are ``(2, n)``: row 0 the in side, row 1 the out side.  Only entries in
+    ``needed`` (no explicit angle) get a meaningful direction; the rest keep a
+    flat placeholder, which the caller overwrites.
     """
     t, v = curve.seconds, curve.values
     n = len(t)
-    if n == 1:
-        return np.ones(1), np.zeros(1)
-    codes = getattr(curve.key_arrays, f"{side}_types")
-    dt = np.diff(t)
-    dv = np.diff(v)
-    # Length of the span on this side (the one neighbour's at an end).
-    if side == "in":
-        span_t = np.concatenate([dt[:1], dt])
-        span_v = np.concatenate([dv[:1], dv])
-    else:
-        span_t = np.concatenate([dt, dt[-1:]])
-        span_v = np.concatenate([dv, dv[-1:]])
     x = span_t
-    y = np.zeros(n)
+    y = np.zeros((2, n))
     if not needed.any():
         return x, y
     present = set(np.unique(codes[needed]).tolist())
+    slopes = np.diff(v) / np.diff(t)
     # Slopes of the spans before and after each key (end keys copy their one span).
-    slopes = dv / dt
     prev_slope = np.concatenate([slopes[:1], slopes])
     next_slope = np.concatenate([slopes, slopes[-1:]])
     interior = np.zeros(n, dtype=bool)
@@ -696,9 +690,9 @@ def _computed_directions(
     central[-1] = next_slope[-1]
 
     # auto, automix, autoease (AnimX).
-    if present & {_T["auto"], _T["automix"], _T["autoease"]}:
+    if present.intersection(_AUTO_CODES):
         auto_mask = (
-            (codes == _T["auto"]) | (codes == _T["automix"]) | (codes == _T["autoease"])
+            (codes == _AUTO_CODES[0]) | (codes == _AUTO_CODES[1]) | (codes == _AUTO_CODES[2])
         ) & interior
         ps, ns = prev_slope, next_slope
         f = np.zeros(n)
@@ -749,82 +743,82 @@ def _computed_directions(
 
 
 def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
+    """Both sides' tangents at once, as ``(2, n)`` arrays (row 0 in, row 1 out)."""
     fps = curve.fps
     n = len(curve.keys)
-    result: dict[str, Any] = {}
     if n == 0:
         empty = np.zeros(0)
-        return MayaTangents(
-            empty,
-            empty,
-            empty,
-            empty,
-            empty,
-            empty,
-            empty,
-            empty,
-            np.zeros(0, bool),
-            np.zeros(0, bool),
+        none = np.zeros(0, bool)
+        return MayaTangents(empty, empty, empty, empty, empty, empty, empty, empty, none, none)
+    arrays = curve.key_arrays
+    angles = np.stack([arrays.in_angles, arrays.out_angles])
+    weights = np.stack([arrays.in_weights, arrays.out_weights])
+    has_angle = ~np.isnan(angles)
+    if n > 1:
+        dt = np.diff(curve.seconds)
+        dv = np.diff(curve.values)
+        # Length of the span on each side (the one neighbour's at an end).
+        span_t = np.stack([np.concatenate([dt[:1], dt]), np.concatenate([dt, dt[-1:]])])
+        span_v = np.stack([np.concatenate([dv[:1], dv]), np.concatenate([dv, dv[-1:]])])
+        codes = np.stack([arrays.in_types, arrays.out_types])
+        x, y = _computed_directions(curve, codes, ~has_angle, span_t, span_v)
+    else:
+        span_t = np.ones((2, 1))
+        x, y = np.ones((2, 1)), np.zeros((2, 1))
+    has_weight = ~np.isnan(weights) & curve.weighted
+    theta = np.radians(np.where(has_angle, angles, 0.0))
+    if curve.weighted and (has_angle & has_weight).all():
+        # Every key gives both numbers (fixed tangents): x = 3 W cos θ / fps, y = 3 W sin θ.
+        x = 3.0 * weights * np.cos(theta) / fps
+        y = 3.0 * weights * np.sin(theta)
+    elif curve.weighted:
+        # Given angle and weight: x = 3 W cos θ / fps, y = 3 W sin θ.
+        both = has_angle & has_weight
+        x = np.where(both, 3.0 * weights * np.cos(theta) / fps, x)
+        y = np.where(both, 3.0 * weights * np.sin(theta), y)
+        # Angle only: the default handle, one third of the span in time.
+        only_angle = has_angle & ~has_weight
+        vertical = np.abs(np.cos(theta)) < 1e-15
+        y = np.where(
+            only_angle,
+            np.where(vertical, np.sign(theta) * span_t * fps, span_t * fps * np.tan(theta)),
+            y,
         )
-    t = curve.seconds
-    dt = np.diff(t) if n > 1 else np.ones(1)
-    for side in ("in", "out"):
-        angles = getattr(curve.key_arrays, f"{side}_angles")
-        weights = getattr(curve.key_arrays, f"{side}_weights")
-        x, y = _computed_directions(curve, side, np.isnan(angles))
-        span_t = (
-            (np.concatenate([dt[:1], dt]) if side == "in" else np.concatenate([dt, dt[-1:]]))
-            if n > 1
-            else np.ones(1)
-        )
-        has_angle = ~np.isnan(angles)
-        has_weight = ~np.isnan(weights) & curve.weighted
-        theta = np.radians(np.where(has_angle, angles, 0.0))
-        if curve.weighted and (has_angle & has_weight).all():
-            # Every key gives both numbers (fixed tangents): x = 3 W cos θ / fps, y = 3 W sin θ.
-            x = 3.0 * weights * np.cos(theta) / fps
-            y = 3.0 * weights * np.sin(theta)
-        elif curve.weighted:
-            # Given angle and weight: x = 3 W cos θ / fps, y = 3 W sin θ.
-            both = has_angle & has_weight
-            x = np.where(both, 3.0 * weights * np.cos(theta) / fps, x)
-            y = np.where(both, 3.0 * weights * np.sin(theta), y)
-            # Angle only: the default handle, one third of the span in time.
-            only_angle = has_angle & ~has_weight
-            vertical = np.abs(np.cos(theta)) < 1e-15
-            y = np.where(
-                only_angle,
-                np.where(vertical, np.sign(theta) * span_t * fps, span_t * fps * np.tan(theta)),
-                y,
-            )
-            x = np.where(only_angle, np.where(vertical, 0.0, span_t), x)
-            # Weight only: the computed direction, scaled to the weight.
-            only_weight = has_weight & ~has_angle
-            length = np.hypot(fps * x, y)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                scale = np.where(length > 0, 3.0 * weights / length, 0.0)
-            x = np.where(only_weight, x * scale, x)
-            y = np.where(only_weight, y * scale, y)
-        else:
-            # Maya stores a unit vector; only the direction matters.
-            dir_x = np.cos(theta)
-            dir_y = fps * np.sin(theta)
-            norm = np.hypot(dir_x, dir_y)
-            x = np.where(has_angle, dir_x / norm, x)
-            y = np.where(has_angle, dir_y / norm, y)
-        angle = np.degrees(np.arctan2(y, fps * x))
-        if curve.weighted:
-            weight = np.hypot(fps * x, y) / 3.0
-        else:
-            with np.errstate(divide="ignore", invalid="ignore"):
-                cos = np.cos(np.radians(angle))
-                weight = np.where(cos > 1e-15, (span_t * fps / 3.0) / cos, np.inf)
-        result[f"{side}_x"] = x
-        result[f"{side}_y"] = y
-        result[f"{side}_angle"] = angle
-        result[f"{side}_weight"] = weight
-        result[f"{side}_computed"] = ~has_angle
-    return MayaTangents(**result)
+        x = np.where(only_angle, np.where(vertical, 0.0, span_t), x)
+        # Weight only: the computed direction, scaled to the weight.
+        only_weight = has_weight & ~has_angle
+        length = np.hypot(fps * x, y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            scale = np.where(length > 0, 3.0 * weights / length, 0.0)
+        x = np.where(only_weight, x * scale, x)
+        y = np.where(only_weight, y * scale, y)
+    else:
+        # Maya stores a unit vector; only the direction matters.
+        dir_x = np.cos(theta)
+        dir_y = fps * np.sin(theta)
+        norm = np.hypot(dir_x, dir_y)
+        x = np.where(has_angle, dir_x / norm, x)
+        y = np.where(has_angle, dir_y / norm, y)
+    angle = np.degrees(np.arctan2(y, fps * x))
+    if curve.weighted:
+        weight = np.hypot(fps * x, y) / 3.0
+    else:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cos = np.cos(np.radians(angle))
+            weight = np.where(cos > 1e-15, (span_t * fps / 3.0) / cos, np.inf)
+    computed = ~has_angle
+    return MayaTangents(
+        in_x=x[0],
+        in_y=y[0],
+        out_x=x[1],
+        out_y=y[1],
+        in_angle=angle[0],
+        out_angle=angle[1],
+        in_weight=weight[0],
+        out_weight=weight[1],
+        in_computed=computed[0],
+        out_computed=computed[1],
+    )
 
 
 # -- span polynomials ----------------------------------------------------------
