@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
+import shiboken6
 from numpy.typing import NDArray
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import (
@@ -51,6 +52,33 @@ def _map(tr: QTransform, x: FloatArray, y: FloatArray) -> tuple[FloatArray, Floa
     np.minimum(np.maximum(px, -_LIMIT, out=px), _LIMIT, out=px)
     np.minimum(np.maximum(py, -_LIMIT, out=py), _LIMIT, out=py)
     return px, py
+
+
+class _Primitives:
+    """A reusable buffer of Qt value types (QLineF, PixmapFragment) written from numpy.
+
+    Like pyqtgraph's ``PrimitiveArray`` in pointer mode, but the pointer to the
+    buffer is wrapped once per allocation instead of on every draw (a ctypes
+    round trip per paint).
+    """
+
+    def __init__(self, klass: type, fields: int) -> None:
+        self._klass = klass
+        self._array: FloatArray = np.empty((0, fields))
+        self._ptr: object = None
+        self._size = 0
+
+    def resize(self, size: int) -> FloatArray:
+        """Room for ``size`` primitives; returns their (size, fields) view to fill."""
+        if size > self._array.shape[0]:
+            self._array = np.empty((max(size, 2 * self._array.shape[0]), self._array.shape[1]))
+            self._ptr = shiboken6.wrapInstance(self._array.ctypes.data, self._klass)
+        self._size = size
+        return self._array[:size]
+
+    def drawargs(self) -> tuple[object, int]:
+        """``(pointer, count)`` for QPainter.drawLines / drawPixmapFragments."""
+        return self._ptr, self._size
 
 
 class _ViewItem(pg.GraphicsObject):
@@ -124,7 +152,12 @@ class PixelCurve(_ViewItem):
         self._dash = dash
         self._pen = self._make_pen(colour)
         self._pen2 = self._make_pen(second_colour if second_colour is not None else colour)
-        self._lines = pg.Qt.internals.PrimitiveArray(QLineF, 4)
+        self._lines = _Primitives(QLineF, 4)
+        # Pairs: one row (x0, y0, x1, y1) per segment, its x extent, its group flag.
+        self._segments: FloatArray = np.zeros((0, 4))
+        self._seg_lo: FloatArray = np.zeros(0)
+        self._seg_hi: FloatArray = np.zeros(0)
+        self._seg_group: NDArray[np.bool_] | None = None
 
     def _make_pen(self, colour: QColor | str) -> QPen:
         pen = QPen(QColor(colour))
@@ -156,6 +189,15 @@ class PixelCurve(_ViewItem):
         self._x = np.asarray(x, dtype=np.float64)
         self._y = np.asarray(y, dtype=np.float64)
         self._group = None if group is None else np.repeat(np.asarray(group, dtype=bool), 2)
+        if self._pairs:
+            m = self._x.size // 2
+            seg = np.empty((m, 4))
+            seg[:, 0], seg[:, 1] = self._x[0 : 2 * m : 2], self._y[0 : 2 * m : 2]
+            seg[:, 2], seg[:, 3] = self._x[1 : 2 * m : 2], self._y[1 : 2 * m : 2]
+            self._segments = seg
+            self._seg_lo = np.minimum(seg[:, 0], seg[:, 2])
+            self._seg_hi = np.maximum(seg[:, 0], seg[:, 2])
+            self._seg_group = None if group is None else np.asarray(group, dtype=bool)[:m]
         if update:
             self.update()
 
@@ -175,6 +217,9 @@ class PixelCurve(_ViewItem):
             return
         tr = p.transform()
         rect = self.exposed(opt)
+        if self._pairs and tr.m12() == 0.0 and tr.m21() == 0.0:
+            self._paint_segments(p, tr, rect)
+            return
         if rect is not None:
             # A margin of a few device pixels keeps the decimation bins at the edge whole.
             margin = 3.0 / max(abs(tr.m11()), 1e-300)
@@ -230,6 +275,45 @@ class PixelCurve(_ViewItem):
                         p.translate(dx, dy)
                         p.drawPath(path)
                         p.translate(-dx, -dy)
+        finally:
+            p.restore()
+
+    def _paint_segments(self, p: QPainter, tr: QTransform, rect: QRectF | None) -> None:
+        """Pairs under a scale-and-shift transform: the exposed segments mapped straight into the line buffer.
+
+        Draws what the general path draws (same segments, colours and
+        clipping) with a few array operations on the per-segment rows kept by
+        :meth:`setData`.
+        """
+        seg, group = self._segments, self._seg_group
+        if rect is not None:
+            margin = 3.0 / max(abs(tr.m11()), 1e-300)
+            keep = (self._seg_hi >= rect.left() - margin) & (self._seg_lo <= rect.right() + margin)
+            seg = seg[keep]
+            group = None if group is None else group[keep]
+        if seg.shape[0] == 0:
+            return
+        sx, sy, ox, oy = tr.m11(), tr.m22(), tr.dx(), tr.dy()
+        groups: list[tuple[QPen, FloatArray]] = [(self._pen, seg)]
+        if group is not None and group.any():
+            groups = [(self._pen, seg[~group]), (self._pen2, seg[group])]
+        offsets = _OFFSETS_2PX if self._width >= 2 else _OFFSETS_1PX
+        p.save()
+        try:
+            p.resetTransform()
+            p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            for pen, rows in groups:
+                if rows.shape[0] == 0:
+                    continue  # an empty primitive array must never reach Qt
+                m = self._lines.resize(rows.shape[0])
+                np.multiply(rows, (sx, sy, sx, sy), out=m)
+                m += (ox, oy, ox, oy)
+                np.minimum(np.maximum(m, -_LIMIT, out=m), _LIMIT, out=m)
+                p.setPen(pen)
+                for dx, dy in offsets:
+                    p.translate(dx, dy)
+                    p.drawLines(*self._lines.drawargs())
+                    p.translate(-dx, -dy)
         finally:
             p.restore()
 
@@ -298,8 +382,7 @@ def _polygon(px: FloatArray, py: FloatArray) -> QPolygonF:
 def _lines(px: FloatArray, py: FloatArray, store: object) -> object:
     """Segments from point pairs, in a reusable QLineF array."""
     n = px.size // 2
-    store.resize(n)  # type: ignore[attr-defined]
-    m = store.ndarray()  # type: ignore[attr-defined]
+    m = store.resize(n)  # type: ignore[attr-defined]
     m[:, 0] = px[0::2]
     m[:, 1] = py[0::2]
     m[:, 2] = px[1::2]
@@ -391,7 +474,7 @@ class Markers(_ViewItem):
         self._x: FloatArray = np.zeros(0)
         self._y: FloatArray = np.zeros(0)
         self._style: NDArray[np.intp] = np.zeros(0, np.intp)
-        self._frags = pg.Qt.internals.PrimitiveArray(QPainter.PixmapFragment, 10)
+        self._frags = _Primitives(QPainter.PixmapFragment, 10)
         self._reach = max(size for _, size, _, _ in styles) + 4
         self._scale = np.array([1.0, 1.0, 0.0, 1.0])  # fragment scale x, y, rotation, opacity
 
@@ -408,6 +491,8 @@ class Markers(_ViewItem):
         self._style = (
             np.zeros(self._x.shape, np.intp) if style is None else np.asarray(style, dtype=np.intp)
         )
+        # The atlas row of each marker (out-of-range styles use the nearest one).
+        self._pick = np.minimum(np.maximum(self._style, 0), len(self._styles) - 1)
         if update:
             self.update()
 
@@ -468,13 +553,19 @@ class Markers(_ViewItem):
             self._pixmap = self._atlas(dpr)
             self._dpr = dpr
             self._scale = np.array([1.0 / dpr, 1.0 / dpr, 0.0, 1.0])
-        px, py = _map(tr, x[ok], y[ok])
-        style = np.minimum(np.maximum(self._style[ok], 0), len(self._styles) - 1)
-        self._frags.resize(px.size)
-        frags = self._frags.ndarray()
-        frags[:, 0] = px
-        frags[:, 1] = py
-        frags[:, 2:6] = self._sources[style]
+        x, y = x[ok], y[ok]
+        frags = self._frags.resize(x.size)
+        if tr.m12() == 0.0 and tr.m21() == 0.0:
+            # _map(), written straight into the fragments' positions.
+            frags[:, 0] = x
+            frags[:, 1] = y
+            xy = frags[:, 0:2]
+            xy *= (tr.m11(), tr.m22())
+            xy += (tr.dx(), tr.dy())
+            np.minimum(np.maximum(xy, -_LIMIT, out=xy), _LIMIT, out=xy)
+        else:
+            frags[:, 0], frags[:, 1] = _map(tr, x, y)
+        frags[:, 2:6] = self._sources[self._pick[ok]]
         frags[:, 6:10] = self._scale
         # Nothing may raise between save and restore: an unbalanced painter takes Qt down.
         p.save()
