@@ -360,3 +360,30 @@ def test_curve_list_labels_put_the_attribute_first() -> None:
     )
     assert curve_list_label("obj/geo1/sphere2/tx", 3) == "tx  —  obj/geo1/sphere2  (3 keys)"
     assert curve_list_label("", 0) == "(unnamed)  (0 keys)"
+
+
+def test_table_rows_equal_their_cells(model: EditorModel) -> None:
+    """A rendered table row (one ratio call for both sides) shows exactly what each cell shows alone."""
+    from curveview.gui.table import FIELDS, cell_text, row_texts
+
+    for index in range(len(model.document.curves)):
+        model.set_current(index)
+        state = model.state()
+        assert state is not None
+        for row in range(state.n_keys):
+            texts = row_texts(state, row)
+            assert texts == tuple(cell_text(state, row, f) for f in FIELDS), (index, row)
+            # The ratios are accel / segment length in seconds; no segment, no ratio.
+            frames, fps = state.frames, state.fps
+            in_text = texts[FIELDS.index("in_ratio")]
+            out_text = texts[FIELDS.index("out_ratio")]
+            if row == 0:
+                assert in_text == ""
+            else:
+                seglen = float(frames[row] - frames[row - 1]) / fps
+                assert in_text == f"{float(state.h_in_accel[row]) / seglen:.6g}"
+            if row == state.n_keys - 1:
+                assert out_text == ""
+            else:
+                seglen = float(frames[row + 1] - frames[row]) / fps
+                assert out_text == f"{float(state.h_out_accel[row]) / seglen:.6g}"

@@ -171,8 +171,10 @@ class KeyTableModel(QAbstractTableModel):
         cells = self._rows.get(row)
         state = self._shown
         if cells is None and state is not None:
+            texts = row_texts(state, row)
             cells = tuple(
-                (cell_text(state, row, f), _derived_or_unused(state, row, f)) for f in FIELDS
+                (text, _derived_or_unused(state, row, f))
+                for text, f in zip(texts, FIELDS, strict=True)
             )
             self._rows[row] = cells
         return cells or ()
@@ -335,6 +337,37 @@ def cell_text(state: CurveState, row: int, field: str) -> str:
     value = cell_value(state, row, field)
     assert isinstance(value, float)
     return "" if math.isnan(value) else _fmt(value)
+
+
+def row_texts(state: CurveState, row: int) -> tuple[str, ...]:
+    """Every cell of row ``row`` as :func:`cell_text` shows it, in :data:`FIELDS` order.
+
+    The two accel ratios come from one vectorised ``ratio_from_accel`` call
+    (its per-call checks cost more than the division).
+    """
+    ratios = _ratio_texts(state, row)
+    return tuple(ratios[f] if f in ratios else cell_text(state, row, f) for f in FIELDS)
+
+
+def _ratio_texts(state: CurveState, row: int) -> dict[str, str]:
+    """The accel ratio cells of a row that have a segment; empty if the checks refuse (cell_text reports it)."""
+    fields, accels, seglens = [], [], []
+    for field, side in (("in_ratio", "in"), ("out_ratio", "out")):
+        seglen = segment_seconds(state, row, side)
+        if seglen is not None:
+            fields.append(field)
+            accels.append(float(getattr(state, f"h_{side}_accel")[row]))
+            seglens.append(seglen)
+    if not fields:
+        return {}
+    try:
+        ratios = np.atleast_1d(ratio_from_accel(np.array(accels), np.array(seglens)))
+    except ValueError:
+        return {}
+    texts = {}
+    for field, ratio in zip(fields, ratios.tolist(), strict=True):
+        texts[field] = "" if math.isnan(ratio) else _fmt(float(ratio))
+    return texts
 
 
 def _derived_or_unused(state: CurveState, row: int, field: str) -> bool:
