@@ -35,6 +35,10 @@ from PySide6.QtWidgets import QGraphicsItem
 
 FloatArray = NDArray[np.float64]
 _DECIMATE_MIN = 64  # fewer points are drawn as they are
+# Up to this many finite markers or segments are all drawn, without picking the exposed
+# ones: Qt clips them to the repainted region, so the pixels are the same, and picking
+# costs more than drawing the few outside it.
+_DRAW_ALL_MAX = 64
 _LIMIT = 2.0**24  # device pixels: keeps far-off points from overflowing Qt's fixed-point rasteriser
 
 
@@ -158,6 +162,7 @@ class PixelCurve(_ViewItem):
         self._seg_lo: FloatArray = np.zeros(0)
         self._seg_hi: FloatArray = np.zeros(0)
         self._seg_group: NDArray[np.bool_] | None = None
+        self._draw_all = False  # few finite segments: drawn without picking the exposed ones
 
     def _make_pen(self, colour: QColor | str) -> QPen:
         pen = QPen(QColor(colour))
@@ -198,6 +203,9 @@ class PixelCurve(_ViewItem):
             self._seg_lo = np.minimum(seg[:, 0], seg[:, 2])
             self._seg_hi = np.maximum(seg[:, 0], seg[:, 2])
             self._seg_group = None if group is None else np.asarray(group, dtype=bool)[:m]
+            if self._seg_group is not None and not self._seg_group.any():
+                self._seg_group = None  # one colour: nothing to split
+            self._draw_all = m <= _DRAW_ALL_MAX and bool(np.isfinite(seg[:, 0::2]).all())
         if update:
             self.update()
 
@@ -286,7 +294,7 @@ class PixelCurve(_ViewItem):
         :meth:`setData`.
         """
         seg, group = self._segments, self._seg_group
-        if rect is not None:
+        if rect is not None and not self._draw_all:
             margin = 3.0 / max(abs(tr.m11()), 1e-300)
             keep = (self._seg_hi >= rect.left() - margin) & (self._seg_lo <= rect.right() + margin)
             seg = seg[keep]
@@ -477,6 +485,8 @@ class Markers(_ViewItem):
         self._frags = _Primitives(QPainter.PixmapFragment, 10)
         self._reach = max(size for _, size, _, _ in styles) + 4
         self._scale = np.array([1.0, 1.0, 0.0, 1.0])  # fragment scale x, y, rotation, opacity
+        self._pick: NDArray[np.intp] = np.zeros(0, np.intp)
+        self._draw_all = False  # few finite markers: drawn without picking the exposed ones
 
     def setData(
         self,
@@ -493,6 +503,9 @@ class Markers(_ViewItem):
         )
         # The atlas row of each marker (out-of-range styles use the nearest one).
         self._pick = np.minimum(np.maximum(self._style, 0), len(self._styles) - 1)
+        self._draw_all = self._x.size <= _DRAW_ALL_MAX and bool(
+            np.isfinite(self._x).all() and np.isfinite(self._y).all()
+        )
         if update:
             self.update()
 
@@ -530,20 +543,23 @@ class Markers(_ViewItem):
             return
         rect = self.exposed(opt)
         tr = p.transform()
-        if rect is not None:
-            mx = self._reach / max(abs(tr.m11()), 1e-300)
-            my = self._reach / max(abs(tr.m22()), 1e-300)
-            # Comparisons with NaN are false and infinities fall outside: no isfinite pass.
-            ok = (
-                (x >= rect.left() - mx)
-                & (x <= rect.right() + mx)
-                & (y >= rect.top() - my)
-                & (y <= rect.bottom() + my)
-            )
-        else:
-            ok = np.isfinite(x) & np.isfinite(y)
-        if not ok.any():
-            return
+        pick = self._pick
+        if not self._draw_all:
+            if rect is not None:
+                mx = self._reach / max(abs(tr.m11()), 1e-300)
+                my = self._reach / max(abs(tr.m22()), 1e-300)
+                # Comparisons with NaN are false and infinities fall outside: no isfinite pass.
+                ok = (
+                    (x >= rect.left() - mx)
+                    & (x <= rect.right() + mx)
+                    & (y >= rect.top() - my)
+                    & (y <= rect.bottom() + my)
+                )
+            else:
+                ok = np.isfinite(x) & np.isfinite(y)
+            if not ok.any():
+                return
+            x, y, pick = x[ok], y[ok], pick[ok]
         dpr = (
             float(widget.devicePixelRatioF())
             if widget is not None and hasattr(widget, "devicePixelRatioF")
@@ -553,7 +569,6 @@ class Markers(_ViewItem):
             self._pixmap = self._atlas(dpr)
             self._dpr = dpr
             self._scale = np.array([1.0 / dpr, 1.0 / dpr, 0.0, 1.0])
-        x, y = x[ok], y[ok]
         frags = self._frags.resize(x.size)
         if tr.m12() == 0.0 and tr.m21() == 0.0:
             # _map(), written straight into the fragments' positions.
@@ -565,7 +580,7 @@ class Markers(_ViewItem):
             np.minimum(np.maximum(xy, -_LIMIT, out=xy), _LIMIT, out=xy)
         else:
             frags[:, 0], frags[:, 1] = _map(tr, x, y)
-        frags[:, 2:6] = self._sources[self._pick[ok]]
+        frags[:, 2:6] = self._sources[pick]
         frags[:, 6:10] = self._scale
         # Nothing may raise between save and restore: an unbalanced painter takes Qt down.
         p.save()
