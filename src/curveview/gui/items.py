@@ -402,7 +402,10 @@ def decimate(px: FloatArray, py: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Keep at most two points per device pixel column (its lowest and highest), in drawing order.
 
     A dense polyline (a long curve zoomed out) draws the same envelope with
-    far fewer segments; spikes of one sample survive.  ``px`` must be sorted.
+    far fewer segments; spikes of one sample survive.  ``px`` must be sorted
+    (and finite, as :func:`_map` leaves it); a column whose samples are all
+    NaN stays a gap.  It runs on every partial repaint of a zoomed-out curve,
+    so it keeps to few array operations.
     """
     n = px.size
     if n < _DECIMATE_MIN:
@@ -410,20 +413,21 @@ def decimate(px: FloatArray, py: FloatArray) -> tuple[FloatArray, FloatArray]:
     span = px[-1] - px[0]
     if not np.isfinite(span) or n <= 2.5 * max(span, 1.0):
         return px, py
-    bins = np.floor(px).astype(np.int64)
-    starts = np.concatenate([[0], np.flatnonzero(np.diff(bins)) + 1])
+    bins = np.floor(px)  # whole numbers (|px| <= 2**24): exact as floats
+    first_of_bin = np.empty(n, dtype=bool)
+    first_of_bin[0] = True
+    np.not_equal(bins[1:], bins[:-1], out=first_of_bin[1:])
+    starts = np.flatnonzero(first_of_bin)
+    # fmin/fmax skip NaN; a bin of NaN only gives NaN for both, hence a gap.
     lo = np.fmin.reduceat(py, starts)
     hi = np.fmax.reduceat(py, starts)
     first = py[starts]
-    x = bins[starts].astype(np.float64) + 0.5
     low_first = np.abs(first - lo) <= np.abs(first - hi)
+    out_x = np.empty(2 * starts.size)
+    out_x[0::2] = out_x[1::2] = bins[starts] + 0.5
     out_y = np.empty(2 * starts.size)
     out_y[0::2] = np.where(low_first, lo, hi)
     out_y[1::2] = np.where(low_first, hi, lo)
-    out_x = np.repeat(x, 2)
-    # A bin whose samples are all NaN stays a gap.
-    gap = np.repeat(np.isnan(lo), 2)
-    out_y[gap] = np.nan
     return out_x, out_y
 
 
