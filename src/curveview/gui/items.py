@@ -617,18 +617,27 @@ class XRegions(_ViewItem):
         rect = self.viewRect()
         if rect is None or self._x0.size == 0:
             return
-        y = np.full(self._x0.shape, rect.center().y())
-        d0, _ = _to_device(p, self._x0, y)
-        d1, _ = _to_device(p, self._x1, y)
-        top_left = p.transform().map(rect.topLeft())
-        bottom_right = p.transform().map(rect.bottomRight())
+        tr = p.transform()
+        if tr.m21() == 0.0:
+            # x alone, as _map() places it (y does not move x without shear).
+            sx, ox = tr.m11(), tr.dx()
+            d0 = self._x0 * sx + ox
+            d1 = self._x1 * sx + ox
+            np.minimum(np.maximum(d0, -_LIMIT, out=d0), _LIMIT, out=d0)
+            np.minimum(np.maximum(d1, -_LIMIT, out=d1), _LIMIT, out=d1)
+        else:
+            y = np.full(self._x0.shape, rect.center().y())
+            d0, _ = _map(tr, self._x0, y)
+            d1, _ = _map(tr, self._x1, y)
+        top_left = tr.map(rect.topLeft())
+        bottom_right = tr.map(rect.bottomRight())
         top, bottom = sorted((top_left.y(), bottom_right.y()))
         p.save()
         try:
             p.resetTransform()
             p.setPen(Qt.PenStyle.NoPen)
             p.setBrush(self._brush)
-            for a, b in zip(d0, d1, strict=True):
+            for a, b in zip(d0.tolist(), d1.tolist(), strict=True):
                 lo, hi = (a, b) if a <= b else (b, a)
                 p.drawRect(QRectF(lo, top, max(hi - lo, 1.0), bottom - top))
         finally:
