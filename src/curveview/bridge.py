@@ -94,9 +94,12 @@ def to_houdini(
     in_angle = np.clip(tan.in_angle, -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES)
     out_angle = np.clip(tan.out_angle, -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES)
     if curve.weighted:
-        in_weight, out_weight = tan.in_weight, tan.out_weight
-        in_slope, in_accel = maya_to_houdini(in_angle, in_weight, fps)
-        out_slope, out_accel = maya_to_houdini(out_angle, out_weight, fps)
+        # Both sides in one call: (2, n) arrays, row 0 in, row 1 out.
+        slopes, accels = maya_to_houdini(
+            np.stack([in_angle, out_angle]), np.stack([tan.in_weight, tan.out_weight]), fps
+        )
+        in_slope, out_slope = slopes
+        in_accel, out_accel = accels
     else:
         in_slope = fps * np.tan(np.radians(in_angle))
         out_slope = fps * np.tan(np.radians(out_angle))
