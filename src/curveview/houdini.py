@@ -446,9 +446,12 @@ def _segment_polys(channel: HoudiniChannel) -> kernels.SpanPolys:
         p2v = v1 - in_acc[1:] * s1 / norm1
         # Regressing handles: Maya's correction (reconstructed for Houdini, SEMANTICS §4).
         a, b, p1v, p2v = _correct_regressing(a0, b0, p1v, p2v, v0, v1)
-        put(bez, kernels.bezier_value_coeffs(v0, p1v, p2v, v1))
+        bezier_values = kernels.bezier_value_coeffs(v0, p1v, p2v, v1)
         tc = kernels.bezier_time_coeffs(a, b)
-        time_coeffs = np.where(bez[:, None], tc, time_coeffs)
         exact_thirds = (np.abs(a - 1.0 / 3.0) <= 1e-12) & (np.abs(b - 2.0 / 3.0) <= 1e-12)
+        if len(present) == 1:  # every segment is bezier(): no merging needed
+            return kernels.make_polys(t0, dt, tc, bezier_values, exact_thirds)
+        put(bez, bezier_values)
+        time_coeffs = np.where(bez[:, None], tc, time_coeffs)
         identity = np.where(bez, exact_thirds, identity)
     return kernels.make_polys(t0, dt, time_coeffs, value_coeffs, identity)

@@ -904,9 +904,8 @@ def _correct_regressing(
     b = np.minimum(b0, 1.0)
     need = (a > 1.0) | (b < 0.0)
     if need.any():
-        x1 = a.copy()
+        x1 = a  # already >= 0
         x2 = np.maximum(1.0 - b, 0.0)
-        x1 = np.maximum(x1, 0.0)
         d = x1 * (x1 - 2.0 + x2) + x2 * (x2 - 2.0) + 1.0
         fix = need & ((x1 > 1.0) | (x2 > 1.0)) & (d + _DBL_EPS > 0.0)
         inside = fix & (x1 + _DBL_EPS < 4.0 / 3.0)
