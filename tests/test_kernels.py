@@ -46,3 +46,27 @@ def test_sorted_and_gathered_paths_agree() -> None:
     np.testing.assert_allclose(
         channel.evaluate(frames[shuffled]), channel.evaluate(frames)[shuffled], rtol=0, atol=1e-12
     )
+
+
+def test_a_sample_does_not_depend_on_its_neighbours() -> None:
+    """The window splices re-evaluated samples into old ones: each value must be the same bits
+    whatever else is evaluated in the same call (a batch-wide early stop once broke this)."""
+    rng = np.random.default_rng(8)
+    keys = [
+        cv.MayaKey(f, v, "fixed", "fixed", ia, iw, oa, ow)
+        for f, v, ia, iw, oa, ow in zip(
+            np.cumsum(rng.uniform(1, 4, 12)),
+            rng.uniform(-5, 5, 12),
+            rng.uniform(-80, 80, 12),
+            rng.uniform(0.5, 6, 12),
+            rng.uniform(-80, 80, 12),
+            rng.uniform(0.5, 6, 12),
+            strict=True,
+        )
+    ]
+    curve = cv.MayaCurve(keys, fps=24, weighted=True)
+    for evaluated in (curve, cv.to_houdini(curve)):
+        frames = rng.uniform(curve.frames[0], curve.frames[-1], 400)
+        together = evaluated.evaluate(frames)
+        alone = np.array([float(evaluated.evaluate(np.array([f]))[0]) for f in frames[:60]])
+        np.testing.assert_array_equal(alone, together[:60])

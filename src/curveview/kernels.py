@@ -140,17 +140,16 @@ def newton_time(
     u, unconverged
         The iterate, and a mask of samples whose last step was not tiny.
         Newton converges quadratically, so after a step of size ``h`` the
-        error is about ``K h^2``: a last step of 1e-9 leaves ~1e-18.  The
-        iterations stop early once every sample's last step is that small.
+        error is about ``K h^2``: a last step of 1e-9 leaves ~1e-18.
     """
     f = np.empty_like(u)
     fp = np.empty_like(u)
     b2 = 2.0 * np.asarray(a2)
     b3 = 3.0 * np.asarray(a3)
     with np.errstate(divide="ignore", invalid="ignore"):
-        for step in range(newton_steps):
-            if step >= 3 and step % 2 == 1 and np.abs(f).max() <= 1e-9:
-                break  # every sample has settled: further steps would change nothing that matters
+        # A fixed number of steps, never one that depends on the other samples of
+        # the call: a sample's value must not change with what it is evaluated beside.
+        for _ in range(newton_steps):
             np.multiply(a3, u, out=f)
             f += a2
             f *= u
