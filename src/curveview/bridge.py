@@ -516,8 +516,9 @@ def compare(
         positions = np.where(finite_diff == seg_max[span], np.arange(grid.size), grid.size)
         seg_at = grid[np.minimum(np.minimum.reduceat(positions, starts), grid.size - 1)]
         seg_err = np.where(seg_max < 0.0, np.nan, seg_max)
+        shortcut = _animx_thirds_shortcut(curve)
         detail = (
-            _segments_needing_detail(curve, channel, keys_match)
+            _segments_needing_detail(curve, channel, keys_match, shortcut)
             | (seg_err > tolerance)
             | np.isnan(seg_err)
         )
@@ -527,7 +528,7 @@ def compare(
             err_i, at_i = float(seg_err[i]), float(seg_at[i])
             if detail[i]:
                 segments.append(
-                    _curve_segment(curve, channel, i, err_i, at_i, keys_match, tolerance)
+                    _curve_segment(curve, channel, i, err_i, at_i, keys_match, tolerance, shortcut)
                 )
             else:
                 segments.append(
@@ -669,21 +670,19 @@ def _rel_diff(a: float, b: float) -> float:
 
 
 def _animx_thirds_shortcut(curve: MayaCurve) -> NDArray[np.bool_]:
-    """Per span: weighted Bezier spans on which AnimX's ``u = s`` shortcut is an approximation.
+    """Per span: curve spans on which AnimX's ``u = s`` shortcut is an approximation.
 
-    AnimX evaluates a span as linear in time when its handles are within 1e-6 of
-    one third and two thirds (SEMANTICS §3, step 7); only exactly there is that exact.
+    :attr:`MayaCurve.thirds_shortcut` spans whose handles are not exactly at the thirds.
     """
-    if not curve.weighted or len(curve.keys) < 2:
-        return np.zeros(max(len(curve.keys) - 1, 0), dtype=bool)
+    if not curve.thirds_shortcut.any():
+        return curve.thirds_shortcut
     a, b = curve.handle_normalised_times()
-    near = (np.abs(a - 1.0 / 3.0) <= 1e-6) & (np.abs(b - 2.0 / 3.0) <= 1e-6)
     exact = (np.abs(a - 1.0 / 3.0) <= 1e-12) & (np.abs(b - 2.0 / 3.0) <= 1e-12)
-    return np.asarray(near & ~exact & (curve.span_kinds == SPAN_CURVE))
+    return np.asarray(curve.thirds_shortcut & ~exact & (curve.span_kinds == SPAN_CURVE))
 
 
 def _segments_needing_detail(
-    curve: MayaCurve, channel: HoudiniChannel, keys_match: bool
+    curve: MayaCurve, channel: HoudiniChannel, keys_match: bool, shortcut: NDArray[np.bool_]
 ) -> NDArray[np.bool_]:
     """Per segment: whether any of SEMANTICS §2's cases may apply (vectorised pre-check).
 
@@ -695,7 +694,7 @@ def _segments_needing_detail(
         return np.ones(n - 1, dtype=bool)
     tan = curve.tangents
     kinds = curve.span_kinds
-    flag = (kinds != SPAN_CURVE) | curve.regressing | _animx_thirds_shortcut(curve)
+    flag = (kinds != SPAN_CURVE) | curve.regressing | shortcut
     flag |= np.abs(tan.out_angle[:-1]) >= VERTICAL_LIMIT_DEGREES
     flag |= np.abs(tan.in_angle[1:]) >= VERTICAL_LIMIT_DEGREES
     reconstructed_out = np.array(
@@ -754,6 +753,7 @@ def _curve_segment(
     at: float,
     keys_match: bool,
     tolerance: float,
+    shortcut: NDArray[np.bool_],
 ) -> SegmentReport:
     kind = int(curve.span_kinds[i])
     left, right = curve.keys[i], curve.keys[i + 1]
@@ -781,7 +781,7 @@ def _curve_segment(
             Reason("linear_span", f"{where}: Maya linear span -> Houdini linear()", exact=True)
         )
     else:
-        if _animx_thirds_shortcut(curve)[i]:
+        if shortcut[i]:
             a, b = curve.handle_normalised_times()
             reasons.append(
                 Reason(

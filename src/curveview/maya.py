@@ -485,13 +485,29 @@ class MayaCurve:
 
         ``a > 1`` or ``b < 0`` means the span's handles regress (SEMANTICS §2 case 2).
         """
+        return self._handle_times
+
+    @cached_property
+    def _handle_times(self) -> tuple[FloatArray, FloatArray]:
         tan = self.tangents
-        t = self.seconds
-        dt = np.diff(t)
+        dt = np.diff(self.seconds)
         with np.errstate(divide="ignore", invalid="ignore"):
             a = (tan.out_x[:-1] / 3.0) / dt
             b = (dt - tan.in_x[1:] / 3.0) / dt
         return a, b
+
+    @cached_property
+    def thirds_shortcut(self) -> NDArray[np.bool_]:
+        """Per span: where AnimX takes the Bezier parameter to be the time itself.
+
+        On a weighted curve AnimX skips the time solve when a span's handles are
+        within 1e-6 of one third and two thirds (SEMANTICS §3, step 7); evaluation
+        follows it.  Only exactly at the thirds is that exact.
+        """
+        if not self.weighted or len(self.keys) < 2:
+            return np.zeros(max(len(self.keys) - 1, 0), dtype=bool)
+        a, b = self._handle_times
+        return np.asarray((np.abs(a - 1.0 / 3.0) <= 1e-6) & (np.abs(b - 2.0 / 3.0) <= 1e-6))
 
     @cached_property
     def regressing(self) -> NDArray[np.bool_]:
@@ -842,15 +858,13 @@ def _span_polys(curve: MayaCurve) -> kernels.SpanPolys:
     ix, iy = tan.in_x[1:], tan.in_y[1:]
 
     if curve.weighted:
-        a0 = (ox / 3.0) / dt
-        b0 = (dt - ix / 3.0) / dt
+        a0, b0 = curve.handle_normalised_times()
         p1v = v0 + oy / 3.0
         p2v = v1 - iy / 3.0
         a, b, p1v, p2v = _correct_regressing(a0, b0, p1v, p2v, v0, v1)
-        linear_param = (np.abs(a0 - 1.0 / 3.0) <= 1e-6) & (np.abs(b0 - 2.0 / 3.0) <= 1e-6)
         value_coeffs = kernels.bezier_value_coeffs(v0, p1v, p2v, v1)
         time_coeffs = kernels.bezier_time_coeffs(a, b)
-        identity = linear_param.copy()
+        identity = curve.thirds_shortcut.copy()
     else:
         # Hermite in u = t - t0 seconds, with AnimX's operation order.
         with np.errstate(divide="ignore", invalid="ignore"):
