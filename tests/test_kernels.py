@@ -14,9 +14,9 @@ def test_solve_time_matches_dense_bisection() -> None:
     b = rng.uniform(0.0, 1.0, 2000)
     coeffs = kernels.bezier_time_coeffs(a, b)
     s = rng.uniform(0.0, 1.0, 2000)
-    table = kernels.build_table(coeffs[:, 0], coeffs[:, 1], coeffs[:, 2])
+    table = kernels.build_table(coeffs[0], coeffs[1], coeffs[2])
     guess = kernels._table_guess(table, s)
-    u = kernels.solve_time(coeffs[:, 0], coeffs[:, 1], coeffs[:, 2], s, guess)
+    u = kernels.solve_time(coeffs[0], coeffs[1], coeffs[2], s, guess)
     # Independent check: the Bezier time polynomial at u gives back s.
     x = 3 * (1 - u) ** 2 * u * a + 3 * (1 - u) * u**2 * b + u**3
     assert np.abs(x - s).max() < 1e-14

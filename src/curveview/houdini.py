@@ -410,23 +410,25 @@ def _segment_polys(channel: HoudiniChannel) -> kernels.SpanPolys:
     zeros = np.zeros(m)
 
     def hermite(m0: FloatArray, m1: FloatArray) -> FloatArray:
-        return np.stack(
-            [v0, m0 * dt, 3.0 * dv - (2.0 * m0 + m1) * dt, (m0 + m1) * dt - 2.0 * dv], axis=-1
+        return kernels.coefficient_rows(
+            v0, m0 * dt, 3.0 * dv - (2.0 * m0 + m1) * dt, (m0 + m1) * dt - 2.0 * dv
         )
 
-    value_coeffs = np.full((m, 4), np.nan)
-    time_coeffs = np.tile(np.array([1.0, 0.0, 0.0]), (m, 1))
+    # Coefficient-major (4, m) and (3, m) arrays, as kernels.make_polys takes them.
+    value_coeffs = np.full((4, m), np.nan)
+    time_coeffs = np.zeros((3, m))
+    time_coeffs[0] = 1.0
     identity = np.ones(m, dtype=bool)
 
     def put(mask: NDArray[np.bool_], coeffs: FloatArray) -> None:
         nonlocal value_coeffs
-        value_coeffs = np.where(mask[:, None], coeffs, value_coeffs)
+        value_coeffs = np.where(mask, coeffs, value_coeffs)
 
     present = set(names.tolist())
     if "constant" in present:
-        put(names == "constant", np.stack([v0, zeros, zeros, zeros], axis=-1))
+        put(names == "constant", kernels.coefficient_rows(v0, 0.0, 0.0, 0.0))
     if "linear" in present:
-        put(names == "linear", np.stack([v0, dv, zeros, zeros], axis=-1))
+        put(names == "linear", kernels.coefficient_rows(v0, dv, 0.0, 0.0))
     if "cubic" in present:
         put(names == "cubic", hermite(s0, s1))
     if present & {"ease", "easein", "easeout"}:
@@ -452,6 +454,6 @@ def _segment_polys(channel: HoudiniChannel) -> kernels.SpanPolys:
         if len(present) == 1:  # every segment is bezier(): no merging needed
             return kernels.make_polys(t0, dt, tc, bezier_values, exact_thirds)
         put(bez, bezier_values)
-        time_coeffs = np.where(bez[:, None], tc, time_coeffs)
+        time_coeffs = np.where(bez, tc, time_coeffs)
         identity = np.where(bez, exact_thirds, identity)
     return kernels.make_polys(t0, dt, time_coeffs, value_coeffs, identity)

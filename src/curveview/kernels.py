@@ -81,6 +81,21 @@ class SpanPolys:
         return table
 
 
+def coefficient_rows(*rows: FloatArray | float) -> FloatArray:
+    """Rows of per-span coefficients as one ``(len(rows), n_spans)`` array.
+
+    The coefficient-major layout keeps each coefficient contiguous (what
+    :func:`make_polys` packs) and costs a few assignments rather than
+    ``np.stack``'s per-call work: the window a drag edits has only a handful of spans.
+    The first row must be an array; the others may be scalars.
+    """
+    first = np.asarray(rows[0])
+    out = np.empty((len(rows), first.shape[0]))
+    for i, row in enumerate(rows):
+        out[i] = row
+    return out
+
+
 def bezier_time_coeffs(a: FloatArray, b: FloatArray) -> FloatArray:
     """Power-basis coefficients of ``3(1-u)^2 u a + 3(1-u) u^2 b + u^3``.
 
@@ -92,18 +107,17 @@ def bezier_time_coeffs(a: FloatArray, b: FloatArray) -> FloatArray:
     Returns
     -------
     ndarray
-        ``(n, 3)`` array of ``A1, A2, A3``.
+        ``(3, n)`` array: rows ``A1, A2, A3``.
     """
-    return np.stack([3.0 * a, 3.0 * b - 6.0 * a, 3.0 * a - 3.0 * b + 1.0], axis=-1)
+    return coefficient_rows(3.0 * a, 3.0 * b - 6.0 * a, 3.0 * a - 3.0 * b + 1.0)
 
 
 def bezier_value_coeffs(
     v0: FloatArray, p1: FloatArray, p2: FloatArray, v1: FloatArray
 ) -> FloatArray:
-    """Power-basis coefficients of the Bernstein cubic with ordinates ``v0, p1, p2, v1``."""
-    return np.stack(
-        [v0, 3.0 * (p1 - v0), 3.0 * (v0 - 2.0 * p1 + p2), v1 - v0 + 3.0 * (p1 - p2)],
-        axis=-1,
+    """Power-basis coefficients of the Bernstein cubic with ordinates ``v0, p1, p2, v1``: ``(4, n)``, rows ``C0..C3``."""
+    return coefficient_rows(
+        v0, 3.0 * (p1 - v0), 3.0 * (v0 - 2.0 * p1 + p2), v1 - v0 + 3.0 * (p1 - p2)
     )
 
 
@@ -142,25 +156,34 @@ def newton_time(
         Newton converges quadratically, so after a step of size ``h`` the
         error is about ``K h^2``: a last step of 1e-9 leaves ~1e-18.
     """
+    # The cubic and its derivative are evaluated together, as rows 0 and 1 of one
+    # (2, n) Horner pass: ((A3 u + A2) u + A1) u - s and (3 A3 u + 2 A2) u + A1,
+    # each element in the same order of operations as evaluating them one by one.
+    a1_, a2_, a3_ = np.asarray(a1), np.asarray(a2), np.asarray(a3)
+    shape = (2, *a1_.shape, *((1,) if a1_.ndim == 0 else ()))
+    c3 = np.empty(shape)
+    c3[0] = a3_
+    c3[1] = 3.0 * a3_
+    c2 = np.empty(shape)
+    c2[0] = a2_
+    c2[1] = 2.0 * a2_
+    c1 = np.empty(shape)
+    c1[0] = a1_
+    c1[1] = a1_
+    rows = np.empty((2, *u.shape))
+    value, slope = rows[0], rows[1]
     f = np.empty_like(u)
-    fp = np.empty_like(u)
-    b2 = 2.0 * np.asarray(a2)
-    b3 = 3.0 * np.asarray(a3)
     with np.errstate(divide="ignore", invalid="ignore"):
         # A fixed number of steps, never one that depends on the other samples of
         # the call: a sample's value must not change with what it is evaluated beside.
         for _ in range(newton_steps):
-            np.multiply(a3, u, out=f)
-            f += a2
-            f *= u
-            f += a1
-            f *= u
+            np.multiply(c3, u, out=rows)
+            rows += c2
+            rows *= u
+            rows += c1
+            np.multiply(value, u, out=f)
             f -= s
-            np.multiply(b3, u, out=fp)
-            fp += b2
-            fp *= u
-            fp += a1
-            np.divide(f, fp, out=f)
+            np.divide(f, slope, out=f)
             u -= f
             np.maximum(u, 0.0, out=u)
             np.minimum(u, 1.0, out=u)
@@ -335,9 +358,13 @@ def make_polys(
     value_coeffs: FloatArray,
     identity: NDArray[np.bool_],
 ) -> SpanPolys:
-    """Pack per-span coefficients into a :class:`SpanPolys` (lookup tables are built on first use)."""
-    a1, a2, a3 = (np.ascontiguousarray(time_coeffs[:, j]) for j in range(3))
-    c0, c1, c2, c3 = (np.ascontiguousarray(value_coeffs[:, j]) for j in range(4))
+    """Pack per-span coefficients into a :class:`SpanPolys` (lookup tables are built on first use).
+
+    ``time_coeffs`` is ``(3, n_spans)`` (rows ``A1..A3``) and ``value_coeffs``
+    ``(4, n_spans)`` (rows ``C0..C3``), as :func:`coefficient_rows` lays them out.
+    """
+    a1, a2, a3 = np.ascontiguousarray(time_coeffs, dtype=np.float64)
+    c0, c1, c2, c3 = np.ascontiguousarray(value_coeffs, dtype=np.float64)
     return SpanPolys(
         t0=np.ascontiguousarray(t0, dtype=np.float64),
         dt=np.ascontiguousarray(divisor, dtype=np.float64),

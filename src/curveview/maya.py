@@ -150,18 +150,25 @@ class KeyArrays:
         if isinstance(keys, LazyKeys):
             return keys.arrays
 
-        def optional(values: list[float | None]) -> FloatArray:
-            return np.array([np.nan if v is None else v for v in values], dtype=np.float64)
-
+        # One pass over the keys; numpy turns a None (no number) into NaN in a float array.
+        numbers = np.array(
+            [(k.frame, k.value, k.in_angle, k.in_weight, k.out_angle, k.out_weight) for k in keys],
+            dtype=np.float64,
+        ).reshape(-1, 6)
+        types = np.array(
+            [(_TYPE_INDEX[k.in_type], _TYPE_INDEX[k.out_type]) for k in keys], dtype=np.int8
+        ).reshape(-1, 2)
+        columns = numbers.T.copy()  # contiguous rows: each column below is contiguous
+        type_columns = types.T.copy()
         return cls(
-            np.array([k.frame for k in keys], dtype=np.float64),
-            np.array([k.value for k in keys], dtype=np.float64),
-            np.array([_TYPE_INDEX[k.in_type] for k in keys], dtype=np.int8),
-            np.array([_TYPE_INDEX[k.out_type] for k in keys], dtype=np.int8),
-            optional([k.in_angle for k in keys]),
-            optional([k.in_weight for k in keys]),
-            optional([k.out_angle for k in keys]),
-            optional([k.out_weight for k in keys]),
+            columns[0],
+            columns[1],
+            type_columns[0],
+            type_columns[1],
+            columns[2],
+            columns[3],
+            columns[4],
+            columns[5],
         )
 
     def __len__(self) -> int:
@@ -664,11 +671,6 @@ def _infinity_slope(x: float, y: float) -> float:
 # -- tangent computation -------------------------------------------------------
 
 
-def _sign(x: FloatArray) -> FloatArray:
-    """sign() with 0 counted as positive (AnimX)."""
-    return np.where(x < 0.0, -1.0, 1.0)
-
-
 _T = _TYPE_INDEX
 _AUTO_CODES = (_T["auto"], _T["automix"], _T["autoease"])
 
@@ -692,11 +694,9 @@ def _computed_directions(
     y = np.zeros((2, n))
     if not needed.any():
         return x, y
-    present = set(np.unique(codes[needed]).tolist())
-    slopes = np.diff(v) / np.diff(t)
+    present = set(codes[needed].tolist())
     # Slopes of the spans before and after each key (end keys copy their one span).
-    prev_slope = np.concatenate([slopes[:1], slopes])
-    next_slope = np.concatenate([slopes, slopes[-1:]])
+    prev_slope, next_slope = _span_sides((v[1:] - v[:-1]) / (t[1:] - t[:-1]))
     interior = np.zeros(n, dtype=bool)
     interior[1:-1] = True
     # Central difference for spline-like types; end keys aim at their one neighbour.
@@ -719,7 +719,9 @@ def _computed_directions(
             central,
             np.where(codes == _T["automix"], (1.0 - f) * ps + f * ns, (1.0 - g) * ps + g * ns),
         )
-        flatten = (_sign(ps) != _sign(ns)) | (_sign(target) != _sign(ns))
+        # Signs differ, with 0 counted as positive (AnimX).
+        ns_negative = ns < 0.0
+        flatten = ((ps < 0.0) != ns_negative) | ((target < 0.0) != ns_negative)
         limit = np.minimum(3.0 * np.abs(ps), 3.0 * np.abs(ns))
         clamped = np.sign(target) * np.minimum(np.abs(target), limit)
         slope = np.where(flatten, 0.0, clamped)
@@ -758,6 +760,24 @@ def _computed_directions(
     return x, y
 
 
+def _sides(in_side: NDArray[Any], out_side: NDArray[Any]) -> NDArray[Any]:
+    """``np.stack([in_side, out_side])`` for two 1-D arrays, without stack's per-call cost."""
+    out = np.empty((2, in_side.shape[0]), dtype=in_side.dtype)
+    out[0] = in_side
+    out[1] = out_side
+    return out
+
+
+def _span_sides(d: FloatArray) -> FloatArray:
+    """Per key, the span before it (row 0) and after it (row 1); an end key uses its one span."""
+    out = np.empty((2, d.shape[0] + 1))
+    out[0, 1:] = d
+    out[0, 0] = d[0]
+    out[1, :-1] = d
+    out[1, -1] = d[-1]
+    return out
+
+
 def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
     """Both sides' tangents at once, as ``(2, n)`` arrays (row 0 in, row 1 out)."""
     fps = curve.fps
@@ -767,16 +787,15 @@ def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
         none = np.zeros(0, bool)
         return MayaTangents(empty, empty, empty, empty, empty, empty, empty, empty, none, none)
     arrays = curve.key_arrays
-    angles = np.stack([arrays.in_angles, arrays.out_angles])
-    weights = np.stack([arrays.in_weights, arrays.out_weights])
+    angles = _sides(arrays.in_angles, arrays.out_angles)
+    weights = _sides(arrays.in_weights, arrays.out_weights)
     has_angle = ~np.isnan(angles)
     if n > 1:
-        dt = np.diff(curve.seconds)
-        dv = np.diff(curve.values)
+        seconds, values = curve.seconds, curve.values
         # Length of the span on each side (the one neighbour's at an end).
-        span_t = np.stack([np.concatenate([dt[:1], dt]), np.concatenate([dt, dt[-1:]])])
-        span_v = np.stack([np.concatenate([dv[:1], dv]), np.concatenate([dv, dv[-1:]])])
-        codes = np.stack([arrays.in_types, arrays.out_types])
+        span_t = _span_sides(seconds[1:] - seconds[:-1])
+        span_v = _span_sides(values[1:] - values[:-1])
+        codes = _sides(arrays.in_types, arrays.out_types)
         x, y = _computed_directions(curve, codes, ~has_angle, span_t, span_v)
     else:
         span_t = np.ones((2, 1))
@@ -850,10 +869,7 @@ def _span_polys(curve: MayaCurve) -> kernels.SpanPolys:
     dt = t1 - t0
     dv = v1 - v0
     kinds = curve.span_kinds
-    value_coeffs = np.zeros((m, 4))
-    time_coeffs = np.tile(np.array([1.0, 0.0, 0.0]), (m, 1))
-    identity = np.ones(m, dtype=bool)
-    param_divisor = dt.copy()
+    param_divisor = dt
     ox, oy = tan.out_x[:-1], tan.out_y[:-1]
     ix, iy = tan.in_x[1:], tan.in_y[1:]
 
@@ -864,7 +880,7 @@ def _span_polys(curve: MayaCurve) -> kernels.SpanPolys:
         a, b, p1v, p2v = _correct_regressing(a0, b0, p1v, p2v, v0, v1)
         value_coeffs = kernels.bezier_value_coeffs(v0, p1v, p2v, v1)
         time_coeffs = kernels.bezier_time_coeffs(a, b)
-        identity = curve.thirds_shortcut.copy()
+        identity = curve.thirds_shortcut
     else:
         # Hermite in u = t - t0 seconds, with AnimX's operation order.
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -880,10 +896,11 @@ def _span_polys(curve: MayaCurve) -> kernels.SpanPolys:
             d1, d2 = dt * m0, dt * m1
             c3 = (d1 + d2 - dv - dv) * inv_sq / dt
             c2 = (dv + dv + dv - d1 - d1 - d2) * inv_sq
-            zeros = np.zeros(m)
-            hermite = np.stack([v0, m0, c2, c3], axis=-1)
-            line = np.stack([v0, dv / dt, zeros, zeros], axis=-1)
-        value_coeffs = np.where(straight[:, None], line, hermite)
+            hermite = kernels.coefficient_rows(v0, m0, c2, c3)
+            line = kernels.coefficient_rows(v0, dv / dt, 0.0, 0.0)
+        value_coeffs = np.where(straight, line, hermite)
+        time_coeffs = _IDENTITY_TIME.repeat(m, axis=1)
+        identity = np.ones(m, dtype=bool)
         # The Hermite polynomial's parameter is t - t0 itself.
         param_divisor = np.ones(m)
 
@@ -892,20 +909,18 @@ def _span_polys(curve: MayaCurve) -> kernels.SpanPolys:
     stepnext = kinds == SPAN_STEPNEXT
     special = linear | step | stepnext
     if special.any():
-        zeros = np.zeros(m)
-        value_coeffs = np.where(
-            linear[:, None], np.stack([v0, dv, zeros, zeros], axis=-1), value_coeffs
-        )
-        value_coeffs = np.where(
-            step[:, None], np.stack([v0, zeros, zeros, zeros], axis=-1), value_coeffs
-        )
-        value_coeffs = np.where(
-            stepnext[:, None], np.stack([v1, zeros, zeros, zeros], axis=-1), value_coeffs
-        )
+        # linear: (v0, dv, 0, 0); step: (v0, 0, 0, 0); stepnext: (v1, 0, 0, 0); u = s.
+        value_coeffs = np.where(special, 0.0, value_coeffs)
+        value_coeffs[0] = np.where(stepnext, v1, np.where(special, v0, value_coeffs[0]))
+        value_coeffs[1] = np.where(linear, dv, value_coeffs[1])
         identity = identity | special
         param_divisor = np.where(special, dt, param_divisor)
-        time_coeffs = np.where(special[:, None], np.array([1.0, 0.0, 0.0]), time_coeffs)
+        time_coeffs = np.where(special, _IDENTITY_TIME, time_coeffs)
     return kernels.make_polys(t0, param_divisor, time_coeffs, value_coeffs, identity)
+
+
+#: Time coefficients (A1, A2, A3) of u = s, as a column.
+_IDENTITY_TIME = np.array([[1.0], [0.0], [0.0]])
 
 
 def _correct_regressing(
