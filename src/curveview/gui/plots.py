@@ -405,8 +405,11 @@ class CurvePlot(pg.PlotWidget):
     def apply_edit(self, dirty: tuple[int, int] | None) -> None:
         """Redraw after an edit of keys reaching ``dirty`` (None: everything), repainting only that part.
 
-        The repainted strip of the view spans the frames the edit reaches and
-        the old and new positions of those keys and their handles.
+        The repainted rectangle spans, across, the frames the edit reaches and
+        the old and new positions of those keys and their handles; down, the
+        old and new values of both curves there (with the samples either side
+        that their lines join) and of those keys and handles.  Everything
+        outside it is drawn exactly as before, so Qt keeps those pixels.
         """
         state = self.model.state()
         old = self._geometry
@@ -416,38 +419,62 @@ class CurvePlot(pg.PlotWidget):
             return
         a, b = dirty
         n = state.n_keys
+        vm = old.vm
+        # Frames whose samples may change, widened by a few pixels: a decimated line's
+        # columns at the edge, and the segments that join the changed samples to the rest.
+        reach = 3.0 / max(abs(vm.sx), 1e-300)
+        f0 = -math.inf if a <= 0 else float(state.frames[a]) - reach
+        f1 = math.inf if b >= n - 1 else float(state.frames[b]) + reach
+        ys: list[float] = []
+        for item in (self.curve, self.overlay):
+            _extend_extent(ys, *item.data(), f0, f1)  # before the edit
         self.redraw_curves(update=False)
+        for item in (self.curve, self.overlay):
+            _extend_extent(ys, *item.data(), f0, f1)  # after it
+        # Markers at keys a..b as drawn before and after (a Houdini key with an untied
+        # in-value has a second one); keys a and b do not move, the ones between stay
+        # between them.
+        frame_a = -math.inf if a <= 0 else float(state.frames[a])
+        frame_b = math.inf if b >= n - 1 else float(state.frames[b])
+        marker_ys: list[float] = []
+        kx, ky = self.keys.data()
+        _extend_extent(marker_ys, ky[(kx >= frame_a) & (kx <= frame_b)])
         self.redraw_keys(dirty, update=False)
+        kx, ky = self.keys.data()
+        _extend_extent(marker_ys, ky[(kx >= frame_a) & (kx <= frame_b)])
+        ys.extend(marker_ys)
         new = self._geometry
         assert new is not None
-        vm = new.vm
         # Scene x of F_a and F_b (as ViewMap.to_scene), then of keys a..b and their handles,
         # before and after the edit.
-        xs = [
-            -math.inf if a <= 0 else vm.ox + float(state.frames[a]) * vm.sx,
-            math.inf if b >= n - 1 else vm.ox + float(state.frames[b]) * vm.sx,
-        ]
+        xs = [vm.ox + frame_a * vm.sx, vm.ox + frame_b * vm.sx]
+        ys = [vm.oy + y * vm.sy for y in ys]
         for geo in (old, new):
             if geo.keys.size:
                 # Geometry keys are consecutive: keys a..b are a slice of them.
                 i0 = int(geo.keys[0])
-                rows = geo.key_px[max(a - i0, 0) : max(b - i0 + 1, 0)]
-                if rows.size:
-                    xs.extend((float(rows.min()), float(rows.max())))
-            h = geo.handle_px[(geo.handle_key >= a) & (geo.handle_key <= b)]
-            if h.size:
-                xs.extend((float(h.min()), float(h.max())))
+                _extend_extent(xs, geo.key_px[max(a - i0, 0) : max(b - i0 + 1, 0)])
+            h = (geo.handle_key >= a) & (geo.handle_key <= b)
+            if h.any():
+                _extend_extent(xs, geo.handle_px[h])
+                _extend_extent(ys, geo.handle_py[h])
+        box = self.vb.sceneBoundingRect()
         if state.folds_time:
             xs.extend([-math.inf, math.inf])
+            ys.extend([-math.inf, math.inf])
         pad = theme.KEY_SIZE + 4
         width = self.viewport().width()
         x0 = max(min(xs) - pad, 0.0) if math.isfinite(min(xs)) else 0.0
         x1 = min(max(xs) + pad, float(width)) if math.isfinite(max(xs)) else float(width)
-        # Only the ViewBox's rows: it clips what it holds, so the title and axes above
-        # and below it cannot change.
-        box = self.vb.sceneBoundingRect()
-        top_left = self.mapFromScene(QPointF(x0, box.top()))
-        bottom_right = self.mapFromScene(QPointF(x1, box.bottom()))
+        # Only the ViewBox's rows (it clips what it holds, so the title and axes above and
+        # below it cannot change), and of those only the ones the edit reaches.
+        y0, y1 = box.top(), box.bottom()
+        if ys and math.isfinite(min(ys)) and math.isfinite(max(ys)):
+            y0, y1 = max(min(ys) - pad, y0), min(max(ys) + pad, y1)
+        if y1 < y0:
+            return  # everything the edit changed is above or below the view
+        top_left = self.mapFromScene(QPointF(x0, y0))
+        bottom_right = self.mapFromScene(QPointF(x1, y1))
         self.viewport().update(
             QRect(
                 top_left.x(),
@@ -904,6 +931,31 @@ class CurvePlot(pg.PlotWidget):
         dx = mx * scale / vm.sx
         dy = my * scale / vm.sy
         self.model.set_handle(self.package, hit.index, hit.side, dx, dy, unify=bool(drag["smooth"]))
+
+
+def _extend_extent(
+    out: list[float],
+    values: FloatArray,
+    y: FloatArray | None = None,
+    f0: float = -math.inf,
+    f1: float = math.inf,
+) -> None:
+    """Append the finite range of ``values`` to ``out``; with ``y``, of ``y`` over samples ``values`` in ``[f0, f1]``.
+
+    With ``y`` (a line's samples, ``values`` their sorted frames) the range also
+    takes in the sample either side of the interval, which the line joins to it.
+    A non-finite value (an infinity's far end, clipped to the device limit when
+    drawn) makes the range unbounded.
+    """
+    if y is not None:
+        i0 = max(int(values.searchsorted(f0, side="left")) - 1, 0)
+        i1 = min(int(values.searchsorted(f1, side="right")) + 1, values.size)
+        values = y[i0:i1]
+    values = values[~np.isnan(values)]
+    if values.size == 0:
+        return
+    lo, hi = float(values.min()), float(values.max())
+    out.extend((lo, hi) if math.isfinite(lo) and math.isfinite(hi) else (-math.inf, math.inf))
 
 
 def _crowding(key_px: FloatArray) -> int:

@@ -1,0 +1,157 @@
+"""Partial repaints during a drag leave exactly the pixels a full repaint draws.
+
+Each move of a drag repaints only a rectangle of each view (the frames and
+values the edit reaches).  These tests drag with real mouse events, read
+the window's backing store (what is on screen after all those partial
+repaints), repaint every view whole and read it again: the two must be the
+same, pixel for pixel.  A control run shrinks the repainted rectangles on
+purpose and must show stale pixels, which proves the comparison reads what
+the partial repaints left rather than a fresh rendering.
+
+The other package's dashed overlay is hidden: its dash pattern starts where
+a repaint starts drawing, so its dashes are allowed to shift by a few pixels.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+from guihelpers import send_mouse
+from PySide6.QtCore import QEvent, QPoint, QRect, Qt
+from PySide6.QtWidgets import QApplication
+
+import curveview as cv
+from curveview.gui.window import MainWindow
+
+
+def _curve(n_keys: int = 400, seed: int = 5) -> cv.MayaCurve:
+    rng = np.random.default_rng(seed)
+    frames = np.cumsum(rng.integers(2, 8, n_keys)).astype(float)
+    values = np.cumsum(rng.normal(0, 2, n_keys))
+    keys = []
+    for i, (frame, value) in enumerate(zip(frames, values, strict=True)):
+        if i % 4 == 3:
+            keys.append(cv.MayaKey(float(frame), float(value), "auto", "auto"))
+        else:
+            a_in, a_out = rng.uniform(-60, 60, 2)
+            w_in, w_out = rng.uniform(0.5, 2.0, 2)
+            keys.append(
+                cv.MayaKey(
+                    float(frame), float(value), "fixed", "fixed",
+                    float(a_in), float(w_in), float(a_out), float(w_out),
+                )
+            )  # fmt: skip
+    return cv.MayaCurve(keys, fps=24.0, weighted=True, name="repaint")
+
+
+def _screen(window: MainWindow, view) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """The view's viewport as it is in the window's backing store (no new painting)."""
+    viewport = view.viewport()
+    top = viewport.mapTo(window, QPoint(0, 0))
+    image = (
+        window.windowHandle()
+        .screen()
+        .grabWindow(window.winId(), top.x(), top.y(), viewport.width(), viewport.height())
+        .toImage()
+    )
+    bits = np.frombuffer(image.constBits(), np.uint8)
+    return bits.reshape(image.height(), image.bytesPerLine()).copy()
+
+
+def _stale_pixels(window: MainWindow) -> dict[str, int]:
+    """Per view: bytes that differ between what is shown and a full repaint."""
+    out = {}
+    for name, view in (
+        ("maya", window.maya_plot),
+        ("houdini", window.houdini_plot),
+        ("strip", window.strip.plot),
+    ):
+        shown = _screen(window, view)
+        view.viewport().update()
+        QApplication.processEvents()
+        out[name] = int(np.count_nonzero(shown != _screen(window, view)))
+    return out
+
+
+def _stale_pixels_mid_drag(window: MainWindow, plot, key: int, radius: int = 25) -> dict[str, int]:  # type: ignore[no-untyped-def]
+    """Drag ``key``'s out-handle round a circle and count stale pixels before letting go.
+
+    The comparison runs with the button still down: releasing ends the edit
+    burst, and what follows (the comparison report, the readouts) may repaint
+    whole views.
+    """
+    window.model.set_selection({key})
+    QApplication.processEvents()
+    handle = plot.handle_scene_pos(key, "out")
+    assert handle is not None
+    start = plot.mapFromScene(handle)
+    viewport = plot.viewport()
+    left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
+    send_mouse(viewport, QEvent.Type.MouseMove, start, none, none)
+    send_mouse(viewport, QEvent.Type.MouseButtonPress, start, left, left)
+    before = window.model.state()
+    pos = start
+    for i in range(30):
+        phase = 2 * math.pi * i / 30
+        pos = start + QPoint(
+            int(radius * math.cos(phase)), int(-1.2 * radius * math.sin(phase) - 10)
+        )
+        send_mouse(viewport, QEvent.Type.MouseMove, pos, none, left)
+        QApplication.processEvents()
+    assert window.model.state() is not before, "the drag must have edited the curve"
+    stale = _stale_pixels(window)
+    send_mouse(viewport, QEvent.Type.MouseButtonRelease, pos, left, none)
+    QApplication.processEvents()
+    return stale
+
+
+@pytest.fixture()
+def long_curve_window(window: MainWindow) -> MainWindow:
+    window.load_document(cv.Document(curves=[_curve()], fps=24.0, format="test"), None)
+    QApplication.processEvents()
+    window.model.flush()
+    for plot in (window.maya_plot, window.houdini_plot):
+        plot.overlay.setVisible(False)
+    QApplication.processEvents()
+    return window
+
+
+@pytest.mark.parametrize("package", ["maya", "houdini"])
+@pytest.mark.parametrize("zoomed", [False, True])
+def test_drag_leaves_what_a_full_repaint_draws(
+    long_curve_window: MainWindow, package: str, zoomed: bool
+) -> None:
+    window = long_curve_window
+    key = 203
+    if zoomed:
+        state = window.model.state()
+        window.frame_range(float(state.frames[key - 15]), float(state.frames[key + 15]))
+    else:
+        window.frame_all()
+    QApplication.processEvents()
+    plot = window.maya_plot if package == "maya" else window.houdini_plot
+    assert _stale_pixels_mid_drag(window, plot, key) == {"maya": 0, "houdini": 0, "strip": 0}
+
+
+def test_the_check_sees_a_repaint_that_is_too_small(
+    long_curve_window: MainWindow, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Control: repaint 12 pixels less on each side than asked, and the stale pixels show."""
+    window = long_curve_window
+    window.frame_all()
+    QApplication.processEvents()
+    viewport = window.maya_plot.viewport()
+    update: Callable[..., None] = viewport.update
+
+    def shrunk(*args: object) -> None:
+        if args and isinstance(args[0], QRect):
+            update(args[0].adjusted(12, 12, -12, -12))
+        else:
+            update(*args)
+
+    monkeypatch.setattr(viewport, "update", shrunk)
+    stale = _stale_pixels_mid_drag(window, window.maya_plot, 203)
+    assert stale["maya"] > 0
