@@ -156,34 +156,25 @@ def newton_time(
         Newton converges quadratically, so after a step of size ``h`` the
         error is about ``K h^2``: a last step of 1e-9 leaves ~1e-18.
     """
-    # The cubic and its derivative are evaluated together, as rows 0 and 1 of one
-    # (2, n) Horner pass: ((A3 u + A2) u + A1) u - s and (3 A3 u + 2 A2) u + A1,
-    # each element in the same order of operations as evaluating them one by one.
-    a1_, a2_, a3_ = np.asarray(a1), np.asarray(a2), np.asarray(a3)
-    shape = (2, *a1_.shape, *((1,) if a1_.ndim == 0 else ()))
-    c3 = np.empty(shape)
-    c3[0] = a3_
-    c3[1] = 3.0 * a3_
-    c2 = np.empty(shape)
-    c2[0] = a2_
-    c2[1] = 2.0 * a2_
-    c1 = np.empty(shape)
-    c1[0] = a1_
-    c1[1] = a1_
-    rows = np.empty((2, *u.shape))
-    value, slope = rows[0], rows[1]
     f = np.empty_like(u)
+    fp = np.empty_like(u)
+    b2 = 2.0 * np.asarray(a2)
+    b3 = 3.0 * np.asarray(a3)
     with np.errstate(divide="ignore", invalid="ignore"):
         # A fixed number of steps, never one that depends on the other samples of
         # the call: a sample's value must not change with what it is evaluated beside.
         for _ in range(newton_steps):
-            np.multiply(c3, u, out=rows)
-            rows += c2
-            rows *= u
-            rows += c1
-            np.multiply(value, u, out=f)
+            np.multiply(a3, u, out=f)
+            f += a2
+            f *= u
+            f += a1
+            f *= u
             f -= s
-            np.divide(f, slope, out=f)
+            np.multiply(b3, u, out=fp)
+            fp += b2
+            fp *= u
+            fp += a1
+            np.divide(f, fp, out=f)
             u -= f
             np.maximum(u, 0.0, out=u)
             np.minimum(u, 1.0, out=u)
