@@ -88,15 +88,13 @@ def to_houdini(
     fps = curve.fps
     tan = curve.tangents
     seconds = curve.seconds
-    dt = np.diff(seconds) if n > 1 else np.ones(0)
-    in_len = np.concatenate([dt[:1], dt]) if n > 1 else np.ones(n)
-    out_len = np.concatenate([dt, dt[-1:]]) if n > 1 else np.ones(n)
-    in_angle = np.clip(tan.in_angle, -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES)
-    out_angle = np.clip(tan.out_angle, -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES)
+    limit = VERTICAL_LIMIT_DEGREES
+    in_angle = np.minimum(np.maximum(tan.in_angle, -limit), limit)
+    out_angle = np.minimum(np.maximum(tan.out_angle, -limit), limit)
     if curve.weighted:
         # Both sides in one call: (2, n) arrays, row 0 in, row 1 out.
         slopes, accels = maya_to_houdini(
-            np.stack([in_angle, out_angle]), np.stack([tan.in_weight, tan.out_weight]), fps
+            np.array([in_angle, out_angle]), np.array([tan.in_weight, tan.out_weight]), fps
         )
         in_slope, out_slope = slopes
         in_accel, out_accel = accels
@@ -109,6 +107,9 @@ def to_houdini(
             _, in_accel = maya_to_houdini(in_angle, in_w, fps)
             _, out_accel = maya_to_houdini(out_angle, out_w, fps)
         elif non_weighted == "default_accel":
+            dt = seconds[1:] - seconds[:-1]
+            in_len = np.concatenate([dt[:1], dt]) if n > 1 else np.ones(n)
+            out_len = np.concatenate([dt, dt[-1:]]) if n > 1 else np.ones(n)
             in_accel = default_accel(in_len, in_slope)
             out_accel = default_accel(out_len, out_slope)
         else:

@@ -27,14 +27,14 @@ def _as_array(name: str, value: ArrayLike) -> np.ndarray:
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a number or an array of numbers, got {value!r}") from None
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         bad = array[~np.isfinite(array)].ravel()[0]
         raise ValueError(f"{name} must be finite, got {bad!r}")
     return array
 
 
 def _check_length(name: str, array: np.ndarray) -> None:
-    if np.any(array < 0.0):
+    if (array < 0.0).any():
         bad = array[array < 0.0].ravel()[0]
         raise ValueError(f"{name} is a length and must be >= 0, got {bad!r}")
 
@@ -82,7 +82,12 @@ def maya_to_houdini(
     _check_length("weight", weight_array)
     vertical_array = np.abs(angle_array) >= (90.0 if degrees else np.pi / 2.0)
     radians = np.radians(angle_array) if degrees else angle_array
-    angle_array, weight_array, vertical = np.broadcast_arrays(radians, weight_array, vertical_array)
+    if radians.shape == weight_array.shape:
+        angle_array, vertical = radians, vertical_array
+    else:
+        angle_array, weight_array, vertical = np.broadcast_arrays(
+            radians, weight_array, vertical_array
+        )
     slope = np.where(vertical, np.copysign(np.inf, np.sin(angle_array)), rate * np.tan(angle_array))
     with np.errstate(over="ignore", invalid="ignore"):
         accel = np.sqrt(weight_array**2 * (slope**2 + 1.0) / (rate**2 + slope**2))
@@ -121,7 +126,8 @@ def houdini_to_maya(
     slope_array = _as_array("slope", slope)
     accel_array = _as_array("accel", accel)
     _check_length("accel", accel_array)
-    slope_array, accel_array = np.broadcast_arrays(slope_array, accel_array)
+    if slope_array.shape != accel_array.shape:
+        slope_array, accel_array = np.broadcast_arrays(slope_array, accel_array)
     angle = np.arctan2(slope_array, rate)
     weight = np.sqrt(accel_array**2 * (rate**2 + slope_array**2) / (slope_array**2 + 1.0))
     if degrees:
