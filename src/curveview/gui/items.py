@@ -652,30 +652,52 @@ class Axis(pg.AxisItem):
     labels, and ask for its bounding rect several times (pyqtgraph computes it
     in Python through the linked view).  Cached, Qt copies the exposed part of
     a pixmap; the pixmap is redrawn when the axis changes (a pan or zoom, a
-    resize, new labels), and the bounding rect when the axis's or its view's
-    geometry, the grid or the tick style change.
+    resize, new labels).  The bounding rect is kept until what it depends on
+    changes: the axis's or its view's geometry (their ``geometryChanged``
+    signals), the grid or the style.
     """
 
     def __init__(self, orientation: str, **kwargs: object) -> None:
+        self._bounds: QRectF | None = None
+        self._bounds_view: object = None
         super().__init__(orientation, **kwargs)
         self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
-        self._bounds_key: tuple[object, ...] | None = None
-        self._bounds = QRectF()
+        self.geometryChanged.connect(self._forget_bounds)
+
+    def _forget_bounds(self) -> None:
+        self._bounds = None
+
+    def _linkToView_internal(self, view: pg.ViewBox) -> None:
+        super()._linkToView_internal(view)  # unlinks the old view first
+        view.geometryChanged.connect(self._forget_bounds)
+        self._bounds_view = view
+        self._bounds = None
+
+    def unlinkFromView(self) -> None:
+        """Unlink from the view (and stop following its geometry)."""
+        old = getattr(self, "_bounds_view", None)
+        if old is not None:
+            old.geometryChanged.disconnect(self._forget_bounds)
+            self._bounds_view = None
+        self._bounds = None
+        super().unlinkFromView()
+
+    def setGrid(self, grid: int | float | bool) -> None:
+        """As pyqtgraph's, then the bounding rect is computed again."""
+        super().setGrid(grid)
+        self._bounds = None
+
+    def setStyle(self, **kwargs: object) -> None:
+        """As pyqtgraph's, then the bounding rect is computed again."""
+        super().setStyle(**kwargs)
+        self._bounds = None
 
     def boundingRect(self) -> QRectF:
         """pyqtgraph's bounding rect, kept while what it depends on is unchanged."""
-        view = self.linkedView()
-        key = (
-            self.geometry(),
-            None if view is None else view.geometry(),
-            self.grid,
-            self.style["hideOverlappingLabels"],
-            self.style["tickLength"],
-        )
-        if key != self._bounds_key:
-            self._bounds = QRectF(super().boundingRect())
-            self._bounds_key = key
-        return QRectF(self._bounds)
+        bounds = self._bounds
+        if bounds is None:
+            bounds = self._bounds = QRectF(super().boundingRect())
+        return QRectF(bounds)
 
 
 def axes(**extra: pg.AxisItem) -> dict[str, pg.AxisItem]:
@@ -689,15 +711,22 @@ def axes(**extra: pg.AxisItem) -> dict[str, pg.AxisItem]:
 
 
 class BoundsCache:
-    """Mixin for a ViewBox: its bounding rect (asked for each child it clips, on every paint) kept per geometry."""
+    """Mixin for a ViewBox: its bounding rect (asked for each child it clips, on every paint) kept until its geometry changes."""
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        self._bounds: QRectF | None = None
+        super().__init__(*args, **kwargs)
+        self.geometryChanged.connect(self._forget_bounds)  # type: ignore[attr-defined]
+
+    def _forget_bounds(self) -> None:
+        self._bounds = None
 
     def boundingRect(self) -> QRectF:
         """The ViewBox's bounding rect for its current geometry."""
-        geometry = self.geometry()  # type: ignore[attr-defined]
-        if geometry != getattr(self, "_bounds_geometry", None):
-            self._bounds = QRectF(super().boundingRect())  # type: ignore[misc]
-            self._bounds_geometry = QRectF(geometry)
-        return QRectF(self._bounds)
+        bounds = self._bounds
+        if bounds is None:
+            bounds = self._bounds = QRectF(super().boundingRect())  # type: ignore[misc]
+        return QRectF(bounds)
 
 
 def path_for(x: FloatArray, y: FloatArray) -> QPainterPath:
