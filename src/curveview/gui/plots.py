@@ -26,9 +26,10 @@ and Alt+right-drag zooms.
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 import pyqtgraph as pg
@@ -423,54 +424,51 @@ class CurvePlot(pg.PlotWidget):
         # Frames whose samples may change, widened by a few pixels: a decimated line's
         # columns at the edge, and the segments that join the changed samples to the rest.
         reach = 3.0 / max(abs(vm.sx), 1e-300)
-        f0 = -math.inf if a <= 0 else float(state.frames[a]) - reach
-        f1 = math.inf if b >= n - 1 else float(state.frames[b]) + reach
-        ys: list[float] = []
-        for item in (self.curve, self.overlay):
-            _extend_extent(ys, *item.data(), f0, f1)  # before the edit
-        self.redraw_curves(update=False)
-        for item in (self.curve, self.overlay):
-            _extend_extent(ys, *item.data(), f0, f1)  # after it
-        # Markers at keys a..b as drawn before and after (a Houdini key with an untied
-        # in-value has a second one); keys a and b do not move, the ones between stay
-        # between them.
         frame_a = -math.inf if a <= 0 else float(state.frames[a])
         frame_b = math.inf if b >= n - 1 else float(state.frames[b])
-        marker_ys: list[float] = []
+        lines = (self.curve, self.overlay)
+        # Values (view y) drawn there before the edit and after it: both lines, and the
+        # markers of keys a..b (a Houdini key with an untied in-value has a second one;
+        # keys a and b do not move, the ones between stay between them).
         kx, ky = self.keys.data()
-        _extend_extent(marker_ys, ky[(kx >= frame_a) & (kx <= frame_b)])
+        values = [_line_window(*line.data(), frame_a - reach, frame_b + reach) for line in lines]
+        values.append(ky[(kx >= frame_a) & (kx <= frame_b)])
+        self.redraw_curves(update=False)
         self.redraw_keys(dirty, update=False)
         kx, ky = self.keys.data()
-        _extend_extent(marker_ys, ky[(kx >= frame_a) & (kx <= frame_b)])
-        ys.extend(marker_ys)
+        values.extend(
+            _line_window(*line.data(), frame_a - reach, frame_b + reach) for line in lines
+        )
+        values.append(ky[(kx >= frame_a) & (kx <= frame_b)])
         new = self._geometry
         assert new is not None
-        # Scene x of F_a and F_b (as ViewMap.to_scene), then of keys a..b and their handles,
-        # before and after the edit.
-        xs = [vm.ox + frame_a * vm.sx, vm.ox + frame_b * vm.sx]
-        ys = [vm.oy + y * vm.sy for y in ys]
+        # Scene x of F_a and F_b (as ViewMap.to_scene), of keys a..b and of their handles,
+        # and scene y of those handles, before and after the edit.
+        xs = [np.array([vm.ox + frame_a * vm.sx, vm.ox + frame_b * vm.sx])]
+        ys = [vm.oy + np.concatenate(values) * vm.sy]
         for geo in (old, new):
             if geo.keys.size:
                 # Geometry keys are consecutive: keys a..b are a slice of them.
                 i0 = int(geo.keys[0])
-                _extend_extent(xs, geo.key_px[max(a - i0, 0) : max(b - i0 + 1, 0)])
+                xs.append(geo.key_px[max(a - i0, 0) : max(b - i0 + 1, 0)])
             h = (geo.handle_key >= a) & (geo.handle_key <= b)
-            if h.any():
-                _extend_extent(xs, geo.handle_px[h])
-                _extend_extent(ys, geo.handle_py[h])
-        box = self.vb.sceneBoundingRect()
+            xs.append(geo.handle_px[h])
+            ys.append(geo.handle_py[h])
+        x_lo, x_hi = _finite_range(np.concatenate(xs))
+        y_lo, y_hi = _finite_range(np.concatenate(ys))
         if state.folds_time:
-            xs.extend([-math.inf, math.inf])
-            ys.extend([-math.inf, math.inf])
+            x_lo = y_lo = -math.inf
+            x_hi = y_hi = math.inf
         pad = theme.KEY_SIZE + 4
         width = self.viewport().width()
-        x0 = max(min(xs) - pad, 0.0) if math.isfinite(min(xs)) else 0.0
-        x1 = min(max(xs) + pad, float(width)) if math.isfinite(max(xs)) else float(width)
+        x0 = max(x_lo - pad, 0.0) if math.isfinite(x_lo) else 0.0
+        x1 = min(x_hi + pad, float(width)) if math.isfinite(x_hi) else float(width)
         # Only the ViewBox's rows (it clips what it holds, so the title and axes above and
         # below it cannot change), and of those only the ones the edit reaches.
+        box = self.vb.sceneBoundingRect()
         y0, y1 = box.top(), box.bottom()
-        if ys and math.isfinite(min(ys)) and math.isfinite(max(ys)):
-            y0, y1 = max(min(ys) - pad, y0), min(max(ys) + pad, y1)
+        if math.isfinite(y_lo) and math.isfinite(y_hi):
+            y0, y1 = max(y_lo - pad, y0), min(y_hi + pad, y1)
         if y1 < y0:
             return  # everything the edit changed is above or below the view
         top_left = self.mapFromScene(QPointF(x0, y0))
@@ -574,7 +572,7 @@ class CurvePlot(pg.PlotWidget):
         self, geo: Geometry, state: CurveState, changed: tuple[int, int]
     ) -> Geometry:
         """Recompute the screen positions of keys ``changed`` and their handles only (a new Geometry)."""
-        geo = replace(geo)
+        geo = copy.copy(geo)  # shallow: the arrays it changes are copied below
         a, b = changed
         vm = geo.vm
         if geo.keys.size:
@@ -933,29 +931,18 @@ class CurvePlot(pg.PlotWidget):
         self.model.set_handle(self.package, hit.index, hit.side, dx, dy, unify=bool(drag["smooth"]))
 
 
-def _extend_extent(
-    out: list[float],
-    values: FloatArray,
-    y: FloatArray | None = None,
-    f0: float = -math.inf,
-    f1: float = math.inf,
-) -> None:
-    """Append the finite range of ``values`` to ``out``; with ``y``, of ``y`` over samples ``values`` in ``[f0, f1]``.
+def _line_window(x: FloatArray, y: FloatArray, f0: float, f1: float) -> FloatArray:
+    """A line's values at samples ``x`` in ``[f0, f1]`` and at the sample either side, which the line joins to them."""
+    i0 = max(int(x.searchsorted(f0, side="left")) - 1, 0)
+    i1 = min(int(x.searchsorted(f1, side="right")) + 1, x.size)
+    return y[i0:i1]
 
-    With ``y`` (a line's samples, ``values`` their sorted frames) the range also
-    takes in the sample either side of the interval, which the line joins to it.
-    A non-finite value (an infinity's far end, clipped to the device limit when
-    drawn) makes the range unbounded.
-    """
-    if y is not None:
-        i0 = max(int(values.searchsorted(f0, side="left")) - 1, 0)
-        i1 = min(int(values.searchsorted(f1, side="right")) + 1, values.size)
-        values = y[i0:i1]
-    values = values[~np.isnan(values)]
+
+def _finite_range(values: FloatArray) -> tuple[float, float]:
+    """``(min, max)`` ignoring NaN (an infinity stays: the range is unbounded that way); NaN if none is a number."""
     if values.size == 0:
-        return
-    lo, hi = float(values.min()), float(values.max())
-    out.extend((lo, hi) if math.isfinite(lo) and math.isfinite(hi) else (-math.inf, math.inf))
+        return math.nan, math.nan
+    return float(np.fmin.reduce(values)), float(np.fmax.reduce(values))
 
 
 def _crowding(key_px: FloatArray) -> int:

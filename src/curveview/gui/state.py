@@ -314,12 +314,12 @@ class CurveState:
         if n < 2:
             z = np.zeros(k.shape, dtype=bool)
             return z, z.copy(), z.copy(), z.copy()
-        before = np.clip(k - 1, 0, n - 2)
-        after = np.clip(k, 0, n - 2)
+        before = np.minimum(np.maximum(k - 1, 0), n - 2)
+        after = np.minimum(np.maximum(k, 0), n - 2)
         first, last = k == 0, k == n - 1
-        curve = self.maya_kinds == SPAN_CURVE
-        m_in = np.where(first, self.maya.pre_infinity == "linear", curve[before])
-        m_out = np.where(last, self.maya.post_infinity == "linear", curve[after])
+        kinds = self.maya_kinds
+        m_in = np.where(first, self.maya.pre_infinity == "linear", kinds[before] == SPAN_CURVE)
+        m_out = np.where(last, self.maya.post_infinity == "linear", kinds[after] == SPAN_CURVE)
         functions = self.h_functions
         shaped_before = np.array(
             [functions[i] in ("bezier", "cubic") for i in before.tolist()], dtype=bool
