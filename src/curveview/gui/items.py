@@ -163,6 +163,7 @@ class PixelCurve(_ViewItem):
         self._seg_hi: FloatArray = np.zeros(0)
         self._seg_group: NDArray[np.bool_] | None = None
         self._draw_all = False  # few finite segments: drawn without picking the exposed ones
+        self._has_nan = False  # a NaN in y: the line has gaps there
 
     def _make_pen(self, colour: QColor | str) -> QPen:
         pen = QPen(QColor(colour))
@@ -193,6 +194,7 @@ class PixelCurve(_ViewItem):
         """
         self._x = np.asarray(x, dtype=np.float64)
         self._y = np.asarray(y, dtype=np.float64)
+        self._has_nan = bool(np.isnan(self._y).any())
         self._group = None if group is None else np.repeat(np.asarray(group, dtype=bool), 2)
         if self._pairs:
             m = self._x.size // 2
@@ -271,7 +273,7 @@ class PixelCurve(_ViewItem):
             else:
                 p.setPen(self._pen)
                 # Infinities were clipped to the device limit: only NaN breaks the line.
-                if not np.isnan(py).any():
+                if not (self._has_nan and np.isnan(py).any()):
                     polyline = _polygon(px, py)
                     for dx, dy in offsets:
                         p.translate(dx, dy)
@@ -350,7 +352,7 @@ class PixelCurve(_ViewItem):
             span = b - a
             if not math.isfinite(span) or n > 2.5 * max(span, 1.0):
                 return False
-        if np.isnan(y).any():
+        if self._has_nan and np.isnan(y).any():
             return False
         polygon = pg.functions.create_qpolygonf(n)
         view = pg.functions.ndarray_from_qpolygonf(polygon)
@@ -490,6 +492,8 @@ class Markers(_ViewItem):
         self._reach = max(size for _, size, _, _ in styles) + 4
         self._scale = np.array([1.0, 1.0, 0.0, 1.0])  # fragment scale x, y, rotation, opacity
         self._pick: NDArray[np.intp] = np.zeros(0, np.intp)
+        # Per marker, the fragment's atlas rectangle and scale (made on first paint after a change).
+        self._tail: FloatArray | None = None
         self._draw_all = False  # few finite markers: drawn without picking the exposed ones
 
     def setData(
@@ -507,6 +511,7 @@ class Markers(_ViewItem):
         )
         # The atlas row of each marker (out-of-range styles use the nearest one).
         self._pick = np.minimum(np.maximum(self._style, 0), len(self._styles) - 1)
+        self._tail = None
         self._draw_all = self._x.size <= _DRAW_ALL_MAX and bool(
             np.isfinite(self._x).all() and np.isfinite(self._y).all()
         )
@@ -547,7 +552,7 @@ class Markers(_ViewItem):
             return
         rect = self.exposed(opt)
         tr = p.transform()
-        pick = self._pick
+        ok = None
         if not self._draw_all:
             if rect is not None:
                 mx = self._reach / max(abs(tr.m11()), 1e-300)
@@ -563,29 +568,27 @@ class Markers(_ViewItem):
                 ok = np.isfinite(x) & np.isfinite(y)
             if not ok.any():
                 return
-            x, y, pick = x[ok], y[ok], pick[ok]
-        dpr = (
-            float(widget.devicePixelRatioF())
-            if widget is not None and hasattr(widget, "devicePixelRatioF")
-            else 1.0
-        )
+            x, y = x[ok], y[ok]
+        try:
+            dpr = float(widget.devicePixelRatioF())  # type: ignore[attr-defined]
+        except AttributeError:  # no widget (a render to an image)
+            dpr = 1.0
         if self._pixmap is None or dpr != self._dpr:
             self._pixmap = self._atlas(dpr)
             self._dpr = dpr
             self._scale = np.array([1.0 / dpr, 1.0 / dpr, 0.0, 1.0])
+            self._tail = None
+        tail = self._tail
+        if tail is None:
+            tail = self._tail = np.empty((self._pick.size, 8))
+            tail[:, 0:4] = self._sources[self._pick]
+            tail[:, 4:8] = self._scale
         frags = self._frags.resize(x.size)
-        if tr.m12() == 0.0 and tr.m21() == 0.0:
-            # _map(), written straight into the fragments' positions.
-            frags[:, 0] = x
-            frags[:, 1] = y
-            xy = frags[:, 0:2]
-            xy *= (tr.m11(), tr.m22())
-            xy += (tr.dx(), tr.dy())
-            np.minimum(np.maximum(xy, -_LIMIT, out=xy), _LIMIT, out=xy)
-        else:
-            frags[:, 0], frags[:, 1] = _map(tr, x, y)
-        frags[:, 2:6] = self._sources[pick]
-        frags[:, 6:10] = self._scale
+        # _map(), written straight into the fragments' positions.
+        px, py = _map(tr, x, y)
+        frags[:, 0] = px
+        frags[:, 1] = py
+        frags[:, 2:10] = tail if ok is None else tail[ok]
         # Nothing may raise between save and restore: an unbalanced painter takes Qt down.
         p.save()
         p.resetTransform()
