@@ -187,9 +187,38 @@ class HoudiniChannel:
     # -- arrays ---------------------------------------------------------------
 
     @cached_property
+    def _columns(self) -> FloatArray:
+        """``(7, n)``: frame, value, entering value, in/out slope, in/out accel (NaN: default) per key.
+
+        One pass over the keys for every per-key array below.
+        """
+        table = np.array(
+            [
+                (
+                    k.frame,
+                    k.value,
+                    k.entering_value,
+                    k.in_slope,
+                    k.out_slope,
+                    k.in_accel,  # None (the default accel) becomes NaN
+                    k.out_accel,
+                )
+                for k in self.keys
+            ],
+            dtype=np.float64,
+        ).reshape(-1, 7)
+        return table.T.copy()
+
+    @cached_property
     def frames(self) -> FloatArray:
         """Key frames (Houdini numbering)."""
-        return np.array([k.frame for k in self.keys], dtype=np.float64)
+        return self._columns[0]
+
+    @cached_property
+    def slopes(self) -> tuple[FloatArray, FloatArray]:
+        """``(in_slope, out_slope)`` per key, value per second."""
+        columns = self._columns
+        return columns[3], columns[4]
 
     @cached_property
     def seconds(self) -> FloatArray:
@@ -199,12 +228,12 @@ class HoudiniChannel:
     @cached_property
     def values(self) -> FloatArray:
         """Values leaving each key."""
-        return np.array([k.value for k in self.keys], dtype=np.float64)
+        return self._columns[1]
 
     @cached_property
     def in_values(self) -> FloatArray:
         """Values entering each key."""
-        return np.array([k.entering_value for k in self.keys], dtype=np.float64)
+        return self._columns[2]
 
     @cached_property
     def functions(self) -> tuple[str | None, ...]:
@@ -244,17 +273,11 @@ class HoudiniChannel:
         """Resolved ``(in_accel, out_accel)`` per key, defaults filled in (outer ends use L = 1 s)."""
         t = self.seconds
         n = len(t)
-        dt = np.diff(t)
+        dt = t[1:] - t[:-1]
         in_len = np.concatenate([[1.0], dt]) if n else np.zeros(0)
         out_len = np.concatenate([dt, [1.0]]) if n else np.zeros(0)
-        in_slope = np.array([k.in_slope for k in self.keys], dtype=np.float64)
-        out_slope = np.array([k.out_slope for k in self.keys], dtype=np.float64)
-        in_acc = np.array(
-            [np.nan if k.in_accel is None else k.in_accel for k in self.keys], dtype=np.float64
-        )
-        out_acc = np.array(
-            [np.nan if k.out_accel is None else k.out_accel for k in self.keys], dtype=np.float64
-        )
+        in_slope, out_slope = self.slopes
+        in_acc, out_acc = self._columns[5], self._columns[6]
         in_acc = np.where(np.isnan(in_acc), default_accel(in_len, in_slope), in_acc)
         out_acc = np.where(np.isnan(out_acc), default_accel(out_len, out_slope), out_acc)
         return in_acc, out_acc
@@ -268,10 +291,9 @@ class HoudiniChannel:
 
     def _handle_times(self) -> tuple[FloatArray, FloatArray]:
         t = self.seconds
-        dt = np.diff(t)
+        dt = t[1:] - t[:-1]
         in_acc, out_acc = self.accels
-        s0 = np.array([k.out_slope for k in self.keys[:-1]], dtype=np.float64)
-        s1 = np.array([k.in_slope for k in self.keys[1:]], dtype=np.float64)
+        s0, s1 = self.slopes[1][:-1], self.slopes[0][1:]
         a = out_acc[:-1] / np.sqrt(1.0 + s0**2) / dt
         b = (dt - in_acc[1:] / np.sqrt(1.0 + s1**2)) / dt
         return a, b
@@ -404,8 +426,7 @@ def _segment_polys(channel: HoudiniChannel) -> kernels.SpanPolys:
     v0 = channel.values[:-1]
     v1 = channel.in_values[1:]
     dv = v1 - v0
-    s0 = np.array([k.out_slope for k in channel.keys[:-1]], dtype=np.float64)
-    s1 = np.array([k.in_slope for k in channel.keys[1:]], dtype=np.float64)
+    s0, s1 = channel.slopes[1][:-1], channel.slopes[0][1:]
     names = np.array([f if f is not None else "" for f in channel.functions], dtype=object)
     zeros = np.zeros(m)
 

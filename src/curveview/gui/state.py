@@ -609,8 +609,8 @@ def build_state(source: Curve, non_weighted: NonWeighted = "default_accel") -> C
     state.maya_kinds = maya.span_kinds.copy()
     state.h_values = houdini.values.copy()
     state.h_in_values = houdini.in_values.copy()
-    state.h_in_slope = np.array([k.in_slope for k in houdini.keys], dtype=np.float64)
-    state.h_out_slope = np.array([k.out_slope for k in houdini.keys], dtype=np.float64)
+    state.h_in_slope = houdini.slopes[0].copy()
+    state.h_out_slope = houdini.slopes[1].copy()
     in_acc, out_acc = houdini.accels
     state.h_in_accel = in_acc.copy()
     state.h_out_accel = out_acc.copy()
