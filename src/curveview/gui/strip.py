@@ -120,7 +120,9 @@ class DifferenceStrip(QWidget):
         i0 = int(np.searchsorted(s.x, rect.left()))
         i1 = int(np.searchsorted(s.x, rect.right(), side="right"))
         visible = diff[i0:i1]
-        top = float(np.nanmax(visible)) if visible.size and np.any(np.isfinite(visible)) else 0.0
+        # fmax skips NaN (an unevaluated gap); an infinite difference does not size the axis.
+        finite = visible[np.isfinite(visible)]
+        top = float(np.fmax.reduce(finite)) if finite.size else 0.0
         top = max(top * 1.15, MIN_TOP_FRACTION * self.value_span, 1e-12)
         rescaled = not math.isclose(top, self._top, rel_tol=0.02)
         if rescaled:
