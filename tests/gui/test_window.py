@@ -405,6 +405,33 @@ def test_export_converted_curves(window: MainWindow, tmp_path: Path) -> None:
     assert window.isWindowModified()
 
 
+def test_export_notes_describe_the_keys_as_edited(window: MainWindow, tmp_path: Path) -> None:
+    """A Houdini channel exported as .anim: the conversion notes follow a local edit of the untied key."""
+    keys = [
+        cv.HoudiniKey(float(f), float(v), 0.0, 0.0, function="bezier()")
+        for f, v in zip(range(1, 41, 3), np.sin(np.arange(14)), strict=True)
+    ]
+    keys[5] = cv.HoudiniKey(keys[5].frame, 3.0, 0.0, 0.0, function="bezier()", in_value=2.0)
+    channel = cv.HoudiniChannel(keys, fps=24.0, name="node/tx")
+    window.load_document(cv.Document(curves=[channel], fps=24.0, format="chn"), None)
+    # A local edit (only keys 4..6 are re-resolved); the untied entering value moves along.
+    window.model.set_number(5, "value", "4")
+    state = window.model.state()
+    assert state.houdini.keys[5].value == 4.0 and state.houdini.keys[5].in_value == 3.0
+    path = tmp_path / "tx.anim"
+    assert window.save_to(path), window.last_error
+    text = window.messages.toPlainText()
+    assert "untied value (in 3, out 4)" in text
+    assert "(in 2, out 3)" not in text
+    assert "1 conversion note" in window.statusBar().currentMessage()
+    # The file holds the whole conversion of the channel as edited.
+    written = cv.load(path).curves[0]
+    expected = cv.to_maya(state.houdini)
+    np.testing.assert_allclose(
+        [k.value for k in written.keys], [k.value for k in expected.keys], rtol=1e-9
+    )
+
+
 def test_frame_keys(window: MainWindow) -> None:
     """F frames the selection, A frames everything."""
     window.model.set_selection({3})

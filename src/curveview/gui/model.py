@@ -26,6 +26,7 @@ import numpy as np
 from PySide6.QtCore import QObject, QTimer, Signal
 from PySide6.QtGui import QUndoStack
 
+from curveview.bridge import to_maya
 from curveview.convert import accel_from_ratio, houdini_to_maya, maya_to_houdini
 from curveview.document import Document
 from curveview.gui.commands import DocumentCommand, StateCommand
@@ -165,12 +166,22 @@ class EditorModel(QObject):
         return replace(self.document, curves=list(self.sources))
 
     def converted_document(self, package: str) -> Document:
-        """The document with every curve in one package's model (``"maya"`` or ``"houdini"``)."""
+        """The document with every curve in one package's model (``"maya"`` or ``"houdini"``).
+
+        A curve converted from the other package is converted whole here, so
+        its conversion notes (``metadata["warnings"]`` of a Maya curve made
+        from a Houdini channel) describe the keys as they are now; the
+        window's state patches only the keys a drag reaches, and its notes
+        may still describe the keys before the edit.
+        """
         curves: list[Curve] = []
         for i in range(len(self.sources)):
             state = self.state(i)
             assert state is not None
-            curves.append(state.maya if package == MAYA else state.houdini)
+            if package == MAYA:
+                curves.append(state.maya if state.kind == MAYA else to_maya(state.houdini))
+            else:
+                curves.append(state.houdini)
         return replace(self.document, curves=curves)
 
     @property

@@ -65,6 +65,15 @@ def _unit_label(name: str, rate: float) -> str:
     return f"{name} ({rate:g} fps)"
 
 
+def conversion_notes(document: Document) -> list[str]:
+    """What a conversion could not make exact, per curve (``metadata["warnings"]``), named by curve."""
+    notes = []
+    for curve in document.curves:
+        found = curve.metadata.get("warnings") if isinstance(curve.metadata, dict) else None
+        notes += [f"{curve.name}: {w}" for w in found or ()]
+    return notes
+
+
 class MainWindow(QMainWindow):
     """The window.  Open files with :meth:`open_path` (what File > Open uses), save with :meth:`save_to`.
 
@@ -466,7 +475,15 @@ class MainWindow(QMainWindow):
             self.model.undo_stack.setClean()
             self.status(f"Saved {file}")
         else:
-            self.status(f"Exported converted curves to {file}")
+            notes = conversion_notes(document)
+            self.status(
+                f"Exported converted curves to {file}"
+                + (f" ({len(notes)} conversion note(s): see File messages)" if notes else "")
+            )
+            if notes:
+                self.messages.appendPlainText(
+                    "\n".join([f"exported {file}:", *(f"note: {n}" for n in notes)])
+                )
         self._update_title()
         return True
 
