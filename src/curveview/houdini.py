@@ -321,8 +321,9 @@ class HoudiniChannel:
         n = len(self.keys)
         if n == 0:
             return np.full(shape, self.default)
-        for message in self.warnings:
-            warnings.warn(message, UnevaluatedExpressionWarning, stacklevel=2)
+        if None in self.functions or self.last_expression_unevaluated:
+            for message in self.warnings:
+                warnings.warn(message, UnevaluatedExpressionWarning, stacklevel=2)
         t_first, t_last = self.seconds[0], self.seconds[-1]
         if flat.size and flat.min() >= t_first and flat.max() < t_last:
             return self._evaluate_inside(flat).reshape(shape)

@@ -270,7 +270,8 @@ def eval_spans(polys: SpanPolys, span: NDArray[np.intp], seconds: FloatArray) ->
             solve = ~polys.identity.take(idx)
             if solve.any():
                 sub = idx[solve]
-                s_sub = np.clip(s[solve], 0.0, 1.0)
+                s_sub = s[solve]
+                np.minimum(np.maximum(s_sub, 0.0, out=s_sub), 1.0, out=s_sub)
                 # Few samples per span on this path: start from u = s rather than build tables.
                 u = s.copy()
                 u[solve] = solve_time(

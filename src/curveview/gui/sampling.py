@@ -148,7 +148,14 @@ class Sampler:
             parts.append(self._folded_images(fa, fb))
         x = np.concatenate(parts)
         x = x[(x >= fa) & (x <= fb)]
-        return np.unique(x)
+        # np.unique, without its per-call work: sort, then drop repeats.
+        x.sort()
+        if x.size < 2:
+            return x
+        keep = np.empty(x.size, dtype=bool)
+        keep[0] = True
+        np.not_equal(x[1:], x[:-1], out=keep[1:])
+        return x[keep]
 
     def _folded_images(self, fa: float, fb: float) -> FloatArray:
         """Where keys and jumps repeat in cycle / oscillate infinity ranges within [fa, fb]."""
