@@ -120,6 +120,14 @@ def to_houdini(
     in_accel, out_accel = np.atleast_1d(in_accel), np.atleast_1d(out_accel)
     kinds = curve.span_kinds
     values = curve.values
+    # The numbers are checked here as arrays; keys are then made without per-field checks.
+    numbers = np.array([in_slope, out_slope, in_accel, out_accel])
+    if np.isfinite(numbers).all() and (numbers[2:] >= 0.0).all():
+        make = HoudiniKey._trusted
+    else:
+        make = HoudiniKey  # its checks name the bad number
+    in_slopes, out_slopes = in_slope.tolist(), out_slope.tolist()
+    in_accels, out_accels = in_accel.tolist(), out_accel.tolist()
     keys: list[HoudiniKey] = []
     for i, key in enumerate(curve.keys):
         kind = int(kinds[i]) if i < n - 1 else SPAN_CURVE
@@ -131,15 +139,15 @@ def to_houdini(
         if previous_stepnext and kind != SPAN_STEPNEXT:
             in_value = None
         keys.append(
-            HoudiniKey(
-                frame=key.frame,
-                value=value,
-                in_slope=float(in_slope[i]),
-                out_slope=float(out_slope[i]),
-                in_accel=float(in_accel[i]),
-                out_accel=float(out_accel[i]),
-                function=_SPAN_FUNCTION[kind] if i < n - 1 else "bezier()",
-                in_value=in_value if in_value is not None and in_value != value else None,
+            make(
+                key.frame,
+                value,
+                in_slopes[i],
+                out_slopes[i],
+                in_accels[i],
+                out_accels[i],
+                _SPAN_FUNCTION[kind] if i < n - 1 else "bezier()",
+                in_value if in_value is not None and in_value != value else None,
             )
         )
     return HoudiniChannel(

@@ -112,6 +112,37 @@ class HoudiniKey:
         except ValueError as error:
             raise ValueError(f"key at frame {self.frame:g}: {error}") from None
 
+    @classmethod
+    def _trusted(
+        cls,
+        frame: float,
+        value: float,
+        in_slope: float,
+        out_slope: float,
+        in_accel: float | None,
+        out_accel: float | None,
+        function: str,
+        in_value: float | None,
+    ) -> HoudiniKey:
+        """A key from numbers the caller has already checked (Python floats, finite, accels >= 0).
+
+        For converters that validate whole arrays at once (``bridge.to_houdini``):
+        it skips the per-field checks of the constructor, which cost more than
+        the conversion itself on the few keys a drag re-converts.
+        """
+        key = object.__new__(cls)
+        set_ = object.__setattr__
+        set_(key, "frame", frame)
+        set_(key, "value", value)
+        set_(key, "in_slope", in_slope)
+        set_(key, "out_slope", out_slope)
+        set_(key, "in_accel", in_accel)
+        set_(key, "out_accel", out_accel)
+        set_(key, "function", function)
+        set_(key, "in_value", in_value)
+        set_(key, "metadata", {})
+        return key
+
     @property
     def entering_value(self) -> float:
         """The value entering the key (``in_value`` if untied, else ``value``)."""

@@ -711,14 +711,17 @@ def _computed_directions(
             (codes == _AUTO_CODES[0]) | (codes == _AUTO_CODES[1]) | (codes == _AUTO_CODES[2])
         ) & interior
         ps, ns = prev_slope, next_slope
-        f = np.zeros(n)
-        f[1:-1] = (t[1:-1] - t[:-2]) / (t[2:] - t[:-2])
-        g = 0.5 + (f - 0.5) * (1.5 - 2.0 * (f - 0.5) ** 2)
-        target = np.where(
-            codes == _T["auto"],
-            central,
-            np.where(codes == _T["automix"], (1.0 - f) * ps + f * ns, (1.0 - g) * ps + g * ns),
-        )
+        if present.isdisjoint((_T["automix"], _T["autoease"])):
+            target = central  # auto alone: the central slope (only auto keys use target)
+        else:
+            f = np.zeros(n)
+            f[1:-1] = (t[1:-1] - t[:-2]) / (t[2:] - t[:-2])
+            g = 0.5 + (f - 0.5) * (1.5 - 2.0 * (f - 0.5) ** 2)
+            target = np.where(
+                codes == _T["auto"],
+                central,
+                np.where(codes == _T["automix"], (1.0 - f) * ps + f * ns, (1.0 - g) * ps + g * ns),
+            )
         # Signs differ, with 0 counted as positive (AnimX).
         ns_negative = ns < 0.0
         flatten = ((ps < 0.0) != ns_negative) | ((target < 0.0) != ns_negative)
@@ -813,20 +816,22 @@ def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
         y = np.where(both, 3.0 * weights * np.sin(theta), y)
         # Angle only: the default handle, one third of the span in time.
         only_angle = has_angle & ~has_weight
-        vertical = np.abs(np.cos(theta)) < 1e-15
-        y = np.where(
-            only_angle,
-            np.where(vertical, np.sign(theta) * span_t * fps, span_t * fps * np.tan(theta)),
-            y,
-        )
-        x = np.where(only_angle, np.where(vertical, 0.0, span_t), x)
+        if only_angle.any():
+            vertical = np.abs(np.cos(theta)) < 1e-15
+            y = np.where(
+                only_angle,
+                np.where(vertical, np.sign(theta) * span_t * fps, span_t * fps * np.tan(theta)),
+                y,
+            )
+            x = np.where(only_angle, np.where(vertical, 0.0, span_t), x)
         # Weight only: the computed direction, scaled to the weight.
         only_weight = has_weight & ~has_angle
-        length = np.hypot(fps * x, y)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            scale = np.where(length > 0, 3.0 * weights / length, 0.0)
-        x = np.where(only_weight, x * scale, x)
-        y = np.where(only_weight, y * scale, y)
+        if only_weight.any():
+            length = np.hypot(fps * x, y)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                scale = np.where(length > 0, 3.0 * weights / length, 0.0)
+            x = np.where(only_weight, x * scale, x)
+            y = np.where(only_weight, y * scale, y)
     else:
         # Maya stores a unit vector; only the direction matters.
         dir_x = np.cos(theta)
