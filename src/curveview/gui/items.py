@@ -163,7 +163,6 @@ class PixelCurve(_ViewItem):
         self._seg_hi: FloatArray = np.zeros(0)
         self._seg_group: NDArray[np.bool_] | None = None
         self._draw_all = False  # few finite segments: drawn without picking the exposed ones
-        self._has_nan = False  # a NaN in y: the line has gaps there
 
     def _make_pen(self, colour: QColor | str) -> QPen:
         pen = QPen(QColor(colour))
@@ -194,7 +193,6 @@ class PixelCurve(_ViewItem):
         """
         self._x = np.asarray(x, dtype=np.float64)
         self._y = np.asarray(y, dtype=np.float64)
-        self._has_nan = bool(np.isnan(self._y).any())
         self._group = None if group is None else np.repeat(np.asarray(group, dtype=bool), 2)
         if self._pairs:
             m = self._x.size // 2
@@ -273,7 +271,7 @@ class PixelCurve(_ViewItem):
             else:
                 p.setPen(self._pen)
                 # Infinities were clipped to the device limit: only NaN breaks the line.
-                if not (self._has_nan and np.isnan(py).any()):
+                if not np.isnan(py).any():
                     polyline = _polygon(px, py)
                     for dx, dy in offsets:
                         p.translate(dx, dy)
@@ -352,7 +350,7 @@ class PixelCurve(_ViewItem):
             span = b - a
             if not math.isfinite(span) or n > 2.5 * max(span, 1.0):
                 return False
-        if self._has_nan and np.isnan(y).any():
+        if np.isnan(y).any():
             return False
         polygon = pg.functions.create_qpolygonf(n)
         view = pg.functions.ndarray_from_qpolygonf(polygon)

@@ -26,7 +26,6 @@ and Alt+right-drag zooms.
 
 from __future__ import annotations
 
-import copy
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -572,7 +571,10 @@ class CurvePlot(pg.PlotWidget):
         self, geo: Geometry, state: CurveState, changed: tuple[int, int]
     ) -> Geometry:
         """Recompute the screen positions of keys ``changed`` and their handles only (a new Geometry)."""
-        geo = copy.copy(geo)  # shallow: the arrays it changes are copied below
+        # A shallow copy (the arrays it changes are copied below), without copy.copy's protocol.
+        new = object.__new__(Geometry)
+        new.__dict__.update(geo.__dict__)
+        geo = new
         a, b = changed
         vm = geo.vm
         if geo.keys.size:
