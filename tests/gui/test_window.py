@@ -17,8 +17,9 @@ import pytest
 
 pytest.importorskip("PySide6.QtWidgets")
 
-from guihelpers import click, data_to_viewport, drag
-from PySide6.QtCore import QPoint, QPointF, Qt
+import pyqtgraph as pg
+from guihelpers import click, data_to_viewport, drag, send_mouse
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QImage
 from PySide6.QtWidgets import QApplication
 
@@ -120,6 +121,37 @@ def test_drag_maya_out_handle(window: MainWindow) -> None:
         state.h_out_accel[0],
     ) == before
     assert not window.isWindowModified()
+
+
+def test_fast_moves_are_all_kept(window: MainWindow) -> None:
+    """Moves closer than 10 ms apart are not dropped: the handle is under the pointer when it stops."""
+    pg.setConfigOptions(mouseRateLimit=100)  # pyqtgraph's default; the window must undo it
+    other = MainWindow()
+    try:
+        assert pg.getConfigOption("mouseRateLimit") == 0
+    finally:
+        other.close()
+    plot = window.maya_plot
+    hx, hy = maya_out_handle(window, 0)
+    start = data_to_viewport(plot, hx, hy)
+    grabbed = plot.vb.mapViewToScene(QPointF(hx, hy)) - plot.mapToScene(start)
+    viewport = plot.viewport()
+    left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
+    send_mouse(viewport, QEvent.Type.MouseMove, start, none, none)
+    send_mouse(viewport, QEvent.Type.MouseButtonPress, start, left, left)
+    pos = start
+    for i in range(1, 13):  # well under 10 ms apart: no event loop turn between them
+        pos = start + QPoint(3 * i, -2 * i)
+        send_mouse(viewport, QEvent.Type.MouseMove, pos, none, left)
+    QApplication.processEvents()
+    state = window.model.state()  # before the release: where the last move put it
+    under = plot.vb.mapSceneToView(plot.mapToScene(pos) + grabbed)
+    ex, ey = under.x(), under.y()
+    assert state.maya_out_angle[0] == pytest.approx(
+        math.degrees(math.atan2(ey, ex - 1.0)), abs=1e-6
+    )
+    send_mouse(viewport, QEvent.Type.MouseButtonRelease, pos, left, none)
+    QApplication.processEvents()
 
 
 def test_drag_houdini_out_handle(window: MainWindow) -> None:

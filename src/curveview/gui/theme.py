@@ -91,5 +91,14 @@ def apply_dark_theme(app: QApplication) -> None:
 
 
 def configure_pyqtgraph() -> None:
-    """pyqtgraph colours and options for the window (antialiased lines)."""
-    pg.setConfigOptions(background=PLOT_BACKGROUND, foreground=FOREGROUND, antialias=True)
+    """pyqtgraph colours and options for the window.
+
+    ``mouseRateLimit=0``: pyqtgraph's default drops (rather than merges) any
+    mouse move that comes within 10 ms of the last one, so a drag that stops
+    moving could leave a key or handle short of the pointer until the button
+    is released.  Qt already merges mouse moves that queue up while the
+    window is busy, and a drag step takes under 10 ms, so every move is kept.
+    """
+    pg.setConfigOptions(
+        background=PLOT_BACKGROUND, foreground=FOREGROUND, antialias=True, mouseRateLimit=0
+    )
