@@ -96,8 +96,9 @@ def configure_pyqtgraph() -> None:
     ``mouseRateLimit=0``: pyqtgraph's default drops (rather than merges) any
     mouse move that comes within 10 ms of the last one, so a drag that stops
     moving could leave a key or handle short of the pointer until the button
-    is released.  Qt already merges mouse moves that queue up while the
-    window is busy, and a drag step takes under 10 ms, so every move is kept.
+    is released.  Mouse moves that queue up while the window is busy are
+    merged anyway (by Qt on X11, ``AA_CompressHighFrequencyEvents``, and by
+    the window system elsewhere), so every move that arrives is kept.
     """
     pg.setConfigOptions(
         background=PLOT_BACKGROUND, foreground=FOREGROUND, antialias=True, mouseRateLimit=0
