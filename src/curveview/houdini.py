@@ -356,7 +356,12 @@ class HoudiniChannel:
             for message in self.warnings:
                 warnings.warn(message, UnevaluatedExpressionWarning, stacklevel=2)
         t_first, t_last = self.seconds[0], self.seconds[-1]
-        if flat.size and flat.min() >= t_first and flat.max() < t_last:
+        if (
+            flat.size
+            and flat.min() >= t_first
+            and flat.max() <= t_last
+            and not self.last_expression_unevaluated  # that expression takes over at t_last
+        ):
             return self._evaluate_inside(flat).reshape(shape)
         pre = flat < t_first
         post = flat > t_last
