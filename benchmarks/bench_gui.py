@@ -133,7 +133,33 @@ def run_drag(window: MainWindow, key: int, label: str) -> tuple[float, float]:
     return median, p95
 
 
+def small_call_speed(rounds: int = 2000) -> float:
+    """Microseconds per small numpy call on this machine (median of 5), to read the figures against.
+
+    A drag step is a few thousand such calls (and Qt calls of the same
+    order), so this machine's drift from hour to hour shows up here first.
+    """
+    a = np.linspace(0.0, 1.0, 8)
+    b = np.empty_like(a)
+    runs = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for _ in range(rounds):  # 12 numpy calls a round
+            np.multiply(a, 2.0, out=b)
+            b += a
+            np.maximum(b, 0.5, out=b)
+            np.minimum(b, 1.5, out=b)
+            np.isnan(b).any()
+            b.searchsorted(0.7)
+            np.concatenate([a, b])
+            a[b > 1.0]
+            np.where(b > 1.0, a, b)
+        runs.append((time.perf_counter() - t0) / (12 * rounds) * 1e6)
+    return statistics.median(runs)
+
+
 def main() -> int:
+    print(f"machine: {small_call_speed():.2f} us per small numpy call")
     pg.setConfigOptions(mouseRateLimit=0)
     app = application()
     window = MainWindow()
