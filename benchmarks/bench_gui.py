@@ -33,6 +33,7 @@ from PySide6.QtGui import QMouseEvent
 from PySide6.QtWidgets import QApplication
 
 import curveview as cv
+from curveview.demo import long_curve
 from curveview.gui.app import application
 from curveview.gui.table import column_of
 from curveview.gui.window import MainWindow
@@ -43,29 +44,7 @@ MOVES = 300
 
 def make_curve(seed: int = 11) -> cv.MayaCurve:
     """A weighted 2,000-key curve: most keys fixed, every fifth one auto."""
-    rng = np.random.default_rng(seed)
-    frames = np.cumsum(rng.integers(2, 8, N_KEYS)).astype(float)
-    values = np.cumsum(rng.normal(0, 2, N_KEYS))
-    keys = []
-    for i, (frame, value) in enumerate(zip(frames, values, strict=True)):
-        if i % 5 == 4:
-            keys.append(cv.MayaKey(float(frame), float(value), "auto", "auto"))
-        else:
-            a_in, a_out = rng.uniform(-50, 50, 2)
-            w_in, w_out = rng.uniform(0.5, 2.0, 2)
-            keys.append(
-                cv.MayaKey(
-                    float(frame),
-                    float(value),
-                    "fixed",
-                    "fixed",
-                    float(a_in),
-                    float(w_in),
-                    float(a_out),
-                    float(w_out),
-                )
-            )
-    return cv.MayaCurve(keys, fps=24.0, weighted=True, name="bench.2000keys")
+    return long_curve(N_KEYS, seed, auto_every=5, max_angle=50.0, name="bench.2000keys")
 
 
 def send(

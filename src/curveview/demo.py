@@ -21,6 +21,8 @@ post  49 -        cycle infinity -> cycle (Houdini's folding reconstructed)
 
 from __future__ import annotations
 
+import numpy as np
+
 from curveview.document import Document
 from curveview.maya import MayaCurve, MayaKey
 
@@ -81,3 +83,30 @@ def demo_curves() -> list[MayaCurve]:
 def demo_document() -> Document:
     """The demo as a :class:`Document`."""
     return Document(curves=list(demo_curves()), fps=DEMO_FPS, format="demo", units={"time": "film"})
+
+
+def long_curve(
+    n_keys: int,
+    seed: int = 11,
+    auto_every: int = 5,
+    max_angle: float = 50.0,
+    name: str = "long",
+) -> MayaCurve:
+    """A long generated weighted curve, the same for a given seed (benchmarks, tests, screenshots).
+
+    Keys 2 to 7 frames apart with values on a random walk; every
+    ``auto_every``-th key has auto tangents, the others fixed tangents with
+    angles in ``±max_angle`` degrees and weights in [0.5, 2].
+    """
+    rng = np.random.default_rng(seed)
+    frames = np.cumsum(rng.integers(2, 8, n_keys)).astype(float)
+    values = np.cumsum(rng.normal(0, 2, n_keys))
+    keys = []
+    for i, (frame, value) in enumerate(zip(frames.tolist(), values.tolist(), strict=True)):
+        if i % auto_every == auto_every - 1:
+            keys.append(MayaKey(frame, value, "auto", "auto"))
+        else:
+            a_in, a_out = rng.uniform(-max_angle, max_angle, 2).tolist()
+            w_in, w_out = rng.uniform(0.5, 2.0, 2).tolist()
+            keys.append(MayaKey(frame, value, "fixed", "fixed", a_in, w_in, a_out, w_out))
+    return MayaCurve(keys, fps=DEMO_FPS, weighted=True, name=name)

@@ -24,27 +24,12 @@ from PySide6.QtCore import QEvent, QPoint, QRect, Qt
 from PySide6.QtWidgets import QApplication
 
 import curveview as cv
+from curveview.demo import long_curve
 from curveview.gui.window import MainWindow
 
 
-def _curve(n_keys: int = 400, seed: int = 5) -> cv.MayaCurve:
-    rng = np.random.default_rng(seed)
-    frames = np.cumsum(rng.integers(2, 8, n_keys)).astype(float)
-    values = np.cumsum(rng.normal(0, 2, n_keys))
-    keys = []
-    for i, (frame, value) in enumerate(zip(frames, values, strict=True)):
-        if i % 4 == 3:
-            keys.append(cv.MayaKey(float(frame), float(value), "auto", "auto"))
-        else:
-            a_in, a_out = rng.uniform(-60, 60, 2)
-            w_in, w_out = rng.uniform(0.5, 2.0, 2)
-            keys.append(
-                cv.MayaKey(
-                    float(frame), float(value), "fixed", "fixed",
-                    float(a_in), float(w_in), float(a_out), float(w_out),
-                )
-            )  # fmt: skip
-    return cv.MayaCurve(keys, fps=24.0, weighted=True, name="repaint")
+def _curve() -> cv.MayaCurve:
+    return long_curve(400, seed=5, auto_every=4, max_angle=60.0, name="repaint")
 
 
 def _screen(window: MainWindow, view) -> np.ndarray:  # type: ignore[no-untyped-def]
