@@ -21,7 +21,7 @@ import pyqtgraph as pg
 from guihelpers import click, data_to_viewport, drag, send_mouse
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QImage
-from PySide6.QtWidgets import QApplication
+from PySide6.QtWidgets import QApplication, QLineEdit
 
 import curveview as cv
 from curveview.gui import plots as gplots
@@ -264,8 +264,11 @@ def test_typing_in_the_table(window: MainWindow, qtbot) -> None:  # type: ignore
     table.setFocus()
     table.setCurrentIndex(index)
     table.edit(index)
-    editor = QApplication.focusWidget()
-    assert editor is not None and editor is not table
+    # The cell's open editor (not the focus widget: without a window manager, as
+    # under Xvfb, the window is never activated and nothing has focus).
+    editors = [e for e in table.viewport().findChildren(QLineEdit) if e.isVisible()]
+    assert len(editors) == 1
+    editor = editors[0]
     editor.selectAll()
     qtbot.keyClicks(editor, "6.5")
     qtbot.keyClick(editor, Qt.Key.Key_Return)
