@@ -188,8 +188,7 @@ def to_maya(channel: HoudiniChannel) -> MayaCurve:
     if functions and all(f == "cubic" for f in functions):
         weighted = False
     in_acc, out_acc = channel.accels
-    in_slope = np.array([k.in_slope for k in channel.keys], dtype=np.float64)
-    out_slope = np.array([k.out_slope for k in channel.keys], dtype=np.float64)
+    in_slope, out_slope = channel.slopes
     in_angle, in_weight = houdini_to_maya(in_slope, in_acc, fps)
     out_angle, out_weight = houdini_to_maya(out_slope, out_acc, fps)
     in_angle, in_weight = np.atleast_1d(in_angle), np.atleast_1d(in_weight)
@@ -726,8 +725,7 @@ def _segments_needing_detail(
     out_angle = np.clip(tan.out_angle, -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES)
     in_angle = np.clip(tan.in_angle, -VERTICAL_LIMIT_DEGREES, VERTICAL_LIMIT_DEGREES)
     h_in_acc, h_out_acc = channel.accels
-    h_out_slope = np.array([k.out_slope for k in channel.keys])
-    h_in_slope = np.array([k.in_slope for k in channel.keys])
+    h_in_slope, h_out_slope = channel.slopes
     if curve.weighted:
         want_out_slope, want_out_acc = maya_to_houdini(out_angle, tan.out_weight, fps)
         want_in_slope, want_in_acc = maya_to_houdini(in_angle, tan.in_weight, fps)

@@ -757,8 +757,7 @@ def with_fps(curve: Curve, fps: float, keep: str = "frames") -> Curve:
     if keep == "seconds":
         keys_h = [dataclasses.replace(k, frame=(k.frame - 1.0) * ratio + 1.0) for k in curve.keys]
         return curve.replace(keys=keys_h, fps=fps)
-    in_slope = np.array([k.in_slope for k in curve.keys], dtype=np.float64)
-    out_slope = np.array([k.out_slope for k in curve.keys], dtype=np.float64)
+    in_slope, out_slope = curve.slopes
     in_acc, out_acc = curve.accels
     in_angle, in_weight = houdini_to_maya(in_slope, in_acc, old)
     out_angle, out_weight = houdini_to_maya(out_slope, out_acc, old)

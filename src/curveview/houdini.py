@@ -474,8 +474,7 @@ def _segment_polys(channel: HoudiniChannel) -> kernels.SpanPolys:
 
     # Coefficient-major (4, m) and (3, m) arrays, as kernels.make_polys takes them.
     value_coeffs = np.full((4, m), np.nan)
-    time_coeffs = np.zeros((3, m))
-    time_coeffs[0] = 1.0
+    time_coeffs = kernels.identity_time_coeffs(m)
     identity = np.ones(m, dtype=bool)
 
     def put(mask: NDArray[np.bool_], coeffs: FloatArray) -> None:

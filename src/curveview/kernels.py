@@ -81,6 +81,15 @@ class SpanPolys:
         return table
 
 
+#: Time coefficients (A1, A2, A3) of ``u = s``, as a column that broadcasts against ``(3, n)``.
+IDENTITY_TIME = np.array([[1.0], [0.0], [0.0]])
+
+
+def identity_time_coeffs(n_spans: int) -> FloatArray:
+    """``(3, n_spans)`` time coefficients of ``u = s`` for every span."""
+    return IDENTITY_TIME.repeat(n_spans, axis=1)
+
+
 def coefficient_rows(*rows: FloatArray | float) -> FloatArray:
     """Rows of per-span coefficients as one ``(len(rows), n_spans)`` array.
 

@@ -904,7 +904,7 @@ def _span_polys(curve: MayaCurve) -> kernels.SpanPolys:
             hermite = kernels.coefficient_rows(v0, m0, c2, c3)
             line = kernels.coefficient_rows(v0, dv / dt, 0.0, 0.0)
         value_coeffs = np.where(straight, line, hermite)
-        time_coeffs = _IDENTITY_TIME.repeat(m, axis=1)
+        time_coeffs = kernels.identity_time_coeffs(m)
         identity = np.ones(m, dtype=bool)
         # The Hermite polynomial's parameter is t - t0 itself.
         param_divisor = np.ones(m)
@@ -920,12 +920,8 @@ def _span_polys(curve: MayaCurve) -> kernels.SpanPolys:
         value_coeffs[1] = np.where(linear, dv, value_coeffs[1])
         identity = identity | special
         param_divisor = np.where(special, dt, param_divisor)
-        time_coeffs = np.where(special, _IDENTITY_TIME, time_coeffs)
+        time_coeffs = np.where(special, kernels.IDENTITY_TIME, time_coeffs)
     return kernels.make_polys(t0, param_divisor, time_coeffs, value_coeffs, identity)
-
-
-#: Time coefficients (A1, A2, A3) of u = s, as a column.
-_IDENTITY_TIME = np.array([[1.0], [0.0], [0.0]])
 
 
 def _correct_regressing(

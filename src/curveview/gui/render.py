@@ -679,8 +679,8 @@ def _houdini_handles(channel: HoudiniChannel) -> tuple[Any, Any, Any, Any]:
     in_i = out_i + 1
     in_acc, out_acc = channel.accels
     seconds, values, in_values = channel.seconds, channel.values, channel.in_values
-    out_slope = np.array([k.out_slope for k in channel.keys])[out_i]
-    in_slope = np.array([k.in_slope for k in channel.keys])[in_i]
+    out_slope = channel.slopes[1][out_i]
+    in_slope = channel.slopes[0][in_i]
     out_dx = out_acc[out_i] / np.sqrt(1.0 + out_slope**2)
     in_dx = in_acc[in_i] / np.sqrt(1.0 + in_slope**2)
     out_end = (seconds[out_i] + out_dx, values[out_i] + out_slope * out_dx)

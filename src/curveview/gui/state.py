@@ -721,12 +721,13 @@ def _patch_houdini_arrays(state: CurveState, sub: HoudiniChannel, a: int, b: int
     """Copy resolved Houdini numbers of keys ``a..b`` from a window ``sub`` starting at key ``w0``."""
     s = slice(a - w0, b - w0 + 1)
     d = slice(a, b + 1)
-    keys = state.houdini.keys[a : b + 1]
-    state.frames[d] = [k.frame for k in keys]
-    state.h_values[d] = [k.value for k in keys]
-    state.h_in_values[d] = [k.entering_value for k in keys]
-    state.h_in_slope[d] = [k.in_slope for k in keys]
-    state.h_out_slope[d] = [k.out_slope for k in keys]
+    # The window holds keys a..b of state.houdini as they are now.
+    in_slope, out_slope = sub.slopes
+    state.frames[d] = sub.frames[s]
+    state.h_values[d] = sub.values[s]
+    state.h_in_values[d] = sub.in_values[s]
+    state.h_in_slope[d] = in_slope[s]
+    state.h_out_slope[d] = out_slope[s]
     # Resolved accels: the window's defaults are exact for keys with both neighbours inside it,
     # and an outer end of the whole channel is also an end of the window.
     in_acc, out_acc = sub.accels
