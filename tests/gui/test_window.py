@@ -215,6 +215,34 @@ def test_drag_key_snaps_and_shift_keeps_one_axis(window: MainWindow) -> None:
     assert moved.maya_values[1] < 6.0
 
 
+def test_key_markers_follow_a_key_drag_as_it_happens(window: MainWindow) -> None:
+    """Mid-drag (no release yet), both plots draw the dragged key where the model has it, and not where it was."""
+    plot = window.maya_plot
+    state = window.model.state()
+    viewport = plot.viewport()
+    left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
+    start = data_to_viewport(plot, state.frames[1], state.maya_values[1])
+    send_mouse(viewport, QEvent.Type.MouseMove, start, none, none)
+    send_mouse(viewport, QEvent.Type.MouseButtonPress, start, left, left)
+    for dy in (10, 20, 30, 40):
+        send_mouse(viewport, QEvent.Type.MouseMove, QPoint(start.x(), start.y() + dy), none, left)
+        QApplication.processEvents()
+        moved = window.model.state()
+        assert moved.maya_values[1] < state.maya_values[1]
+        for view, value in (
+            (window.maya_plot, moved.maya_values[1]),
+            (window.houdini_plot, moved.h_values[1]),
+        ):
+            x, y = view.keys.data()
+            at_key = x == moved.frames[1]
+            assert np.any(at_key & (y == value)), view.package
+            assert not np.any(at_key & (y == state.maya_values[1])), view.package
+    send_mouse(
+        viewport, QEvent.Type.MouseButtonRelease, QPoint(start.x(), start.y() + 40), left, none
+    )
+    QApplication.processEvents()
+
+
 def test_select_click_box_and_table(window: MainWindow) -> None:
     """Click selects a key, Shift-click adds, a box selects; the table shows the same selection."""
     plot = window.maya_plot

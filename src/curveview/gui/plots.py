@@ -163,6 +163,8 @@ class Geometry:
     shown: NDArray[np.intp] = field(default_factory=lambda: np.zeros(0, np.intp))
     selected_keys: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, bool))
     crowd: int = -1  # _crowding(key_px), computed on first use (-1: not yet)
+    # Houdini: the value arriving at each key (a second marker where it differs); Maya: key_y.
+    key_in_y: FloatArray = field(default_factory=lambda: np.zeros(0))
 
 
 class HoudiniTimeAxis(Axis):
@@ -355,7 +357,7 @@ class CurvePlot(pg.PlotWidget):
         With ``changed`` (a key range an edit reached) only those keys' screen
         positions are computed again, as long as the view and selection are the same.
         """
-        geo = self._geometry
+        old = geo = self._geometry
         state = self.model.state()
         if (
             changed is not None
@@ -365,6 +367,7 @@ class CurvePlot(pg.PlotWidget):
         ):
             geo = self._update_geometry(geo, state, changed)
         else:
+            old = None
             geo = self.geometry()
         self._geometry = geo
         empty = np.zeros(0)
@@ -375,18 +378,24 @@ class CurvePlot(pg.PlotWidget):
         if geo.crowd < 0:
             geo.crowd = _crowding(geo.key_px)
         crowd = geo.crowd
-        style = np.where(geo.selected_keys, 1, (0, 3, 5)[crowd]).astype(np.intp)
-        x, y = geo.key_x, geo.key_y
-        if self.package != MAYA and state is not None:
-            in_values = state.h_in_values[geo.keys]
-            untied = in_values != state.h_values[geo.keys]
-            if np.any(untied):
+        keys_as_drawn = (
+            old is not None
+            and geo.key_x is old.key_x
+            and geo.key_y is old.key_y
+            and geo.key_in_y is old.key_in_y
+            and geo.crowd == old.crowd
+        )
+        if not keys_as_drawn:
+            style = np.where(geo.selected_keys, 1, (0, 3, 5)[crowd]).astype(np.intp)
+            x, y = geo.key_x, geo.key_y
+            untied = geo.key_in_y != y if self.package != MAYA else None
+            if untied is not None and np.any(untied):
                 x = np.concatenate([x[untied], x])
-                y = np.concatenate([in_values[untied], y])
+                y = np.concatenate([geo.key_in_y[untied], y])
                 style = np.concatenate(
                     [np.full(int(untied.sum()), (2, 4, 6)[crowd], np.intp), style]
                 )
-        self.keys.setData(x, y, style, update=update)
+            self.keys.setData(x, y, style, update=update)
         act = geo.handle_active
         handle_style = np.where(act, np.where(geo.handle_lengthened, 1, 0), 2)
         grabbed = self._grabbed
@@ -525,6 +534,7 @@ class CurvePlot(pg.PlotWidget):
         keys = np.arange(i0, i1, dtype=np.intp)
         key_x = frames[keys]
         key_y = self.key_values(state)[keys]
+        key_in_y = key_y if self.package == MAYA else state.h_in_values[keys]
         key_px, key_py = vm.to_scene(key_x, key_y)
         shown = self._handle_keys(keys, key_px)
         if shown.size:
@@ -557,6 +567,7 @@ class CurvePlot(pg.PlotWidget):
             n_keys=state.n_keys,
             shown=shown,
             selected_keys=selected,
+            key_in_y=key_in_y,
         )
 
     def _geometry_valid(self, geo: Geometry, state: CurveState) -> bool:
@@ -580,16 +591,27 @@ class CurvePlot(pg.PlotWidget):
         if geo.keys.size:
             i0 = int(geo.keys[0])
             lo, hi = max(a, i0), min(b, int(geo.keys[-1]))
-            if hi >= lo:
-                rows = slice(lo - i0, hi - i0 + 1)
+            rows = slice(lo - i0, hi - i0 + 1)
+            key_x = state.frames[lo : hi + 1]
+            key_y = self.key_values(state)[lo : hi + 1]
+            key_in_y = key_y if self.package == MAYA else state.h_in_values[lo : hi + 1]
+            # A handle edit leaves the keys where they were: keep their arrays (and the
+            # markers drawn from them) unless a frame or value really changed.
+            if hi >= lo and not (
+                np.array_equal(key_x, geo.key_x[rows])
+                and np.array_equal(key_y, geo.key_y[rows])
+                and np.array_equal(key_in_y, geo.key_in_y[rows])
+            ):
                 geo.key_x = geo.key_x.copy()
                 geo.key_y = geo.key_y.copy()
+                geo.key_in_y = geo.key_y if self.package == MAYA else geo.key_in_y.copy()
                 geo.key_px = geo.key_px.copy()
                 geo.key_py = geo.key_py.copy()
-                geo.key_x[rows] = state.frames[lo : hi + 1]
-                geo.key_y[rows] = self.key_values(state)[lo : hi + 1]
+                geo.key_x[rows] = key_x
+                geo.key_y[rows] = key_y
+                geo.key_in_y[rows] = key_in_y
                 before = geo.key_px[rows].copy()
-                geo.key_px[rows], geo.key_py[rows] = vm.to_scene(geo.key_x[rows], geo.key_y[rows])
+                geo.key_px[rows], geo.key_py[rows] = vm.to_scene(key_x, key_y)
                 if not np.array_equal(before, geo.key_px[rows]):
                     geo.crowd = -1  # keys moved in time: their spacing may have changed
         shown = geo.shown
