@@ -141,6 +141,19 @@ def test_local_edit_equals_whole_rebuild(
     np.testing.assert_allclose(m, full.maya.evaluate(frames), atol=1e-12, equal_nan=True)
     np.testing.assert_allclose(h, full.houdini.evaluate(frames), atol=1e-12, equal_nan=True)
     assert_same_report(after.report, cv.compare(full.maya, full.houdini))
+    # What the edit remembers of which keys changed is what comparing the two states finds.
+    for r0 in range(max(a - 1, 0), b + 1):
+        for r1 in range(r0, min(b + 1, n - 1) + 1):
+            np.testing.assert_array_equal(
+                gs.changed_since(before, after, r0, r1), gs.changed_keys(before, after, r0, r1)
+            )
+    # Asked twice (as both plots do), the handle flags are those of a fresh state.
+    keys = np.arange(max(i - 1, 0), min(i + 2, n), dtype=np.intp)
+    assert after.handle_active(keys) is after.handle_active(keys)
+    for ours, theirs in zip(after.handle_active(keys), full.handle_active(keys), strict=True):
+        np.testing.assert_array_equal(ours, theirs)
+    for ours, theirs in zip(after.handle_active(), full.handle_active(), strict=True):
+        np.testing.assert_array_equal(ours, theirs)
     # Outside the dirty range nothing may change.
     outside = (frames < full.frames[a]) | (frames > full.frames[b])
     if a > 0 and b < n - 1 and not full.folds_time:

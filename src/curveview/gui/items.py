@@ -110,9 +110,9 @@ class _ViewItem(pg.GraphicsObject):
         self.update()
 
     def boundingRect(self) -> QRectF:
-        """The visible view rect."""
+        """The visible view rect (pyqtgraph's cached one, returned as is: Qt copies it)."""
         rect = self.viewRect()
-        return QRectF(rect) if rect is not None else self._rect
+        return rect if rect is not None else self._rect
 
     def dataBounds(
         self, ax: int, frac: float = 1.0, orthoRange: object = None

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import warnings
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
 from typing import Any, Literal
@@ -191,6 +192,9 @@ class CurveState:
     """
 
     __slots__ = (
+        "__weakref__",
+        "_active",
+        "_changed",
         "_report",
         "_report_base",
         "_window",
@@ -311,6 +315,20 @@ class CurveState:
         """
         n = self.n_keys
         k = np.arange(n, dtype=np.intp) if keys is None else np.asarray(keys, dtype=np.intp)
+        # Both plots ask for the same few keys after an edit: the last answer is kept.
+        asked = k.tobytes()
+        if self._active is not None and self._active[0] == asked:
+            return self._active[1]
+        result = self._handle_active(k)
+        for flags in result:
+            flags.flags.writeable = False  # shared by every caller
+        self._active = (asked, result)
+        return result
+
+    def _handle_active(
+        self, k: NDArray[np.intp]
+    ) -> tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]]:
+        n = self.n_keys
         if n < 2:
             z = np.zeros(k.shape, dtype=bool)
             return z, z.copy(), z.copy(), z.copy()
@@ -586,6 +604,8 @@ def build_state(source: Curve, non_weighted: NonWeighted = "default_accel") -> C
     state._report = None
     state._report_base = None
     state._window = None
+    state._active = None
+    state._changed = None
     if isinstance(source, MayaCurve):
         state.kind = MAYA
         state.maya = source
@@ -634,14 +654,19 @@ def _with_keys(curve: Any, keys: Sequence[Any]) -> Any:
     return new
 
 
+_STATE_FIELDS = tuple(name for name in CurveState.__slots__ if name != "__weakref__")
+
+
 def _copy_state(state: CurveState) -> CurveState:
     new = CurveState.__new__(CurveState)
-    for name in CurveState.__slots__:
+    for name in _STATE_FIELDS:
         value = getattr(state, name)
         setattr(new, name, value.copy() if isinstance(value, np.ndarray) else value)
     new._report = None
     new._report_base = None
     new._window = None
+    new._active = None
+    new._changed = None
     return new
 
 
@@ -702,10 +727,22 @@ def changed_keys(
     return ~same.all(axis=0)
 
 
+def changed_since(old: CurveState, new: CurveState, r0: int, r1: int) -> NDArray[np.bool_]:
+    """:func:`changed_keys` for all the per-key arrays; reuses what the edit from ``old`` to ``new`` found."""
+    known = new._changed
+    if known is not None and known[0]() is old and known[1] <= r0 and r1 <= known[2]:
+        return known[3][r0 - known[1] : r1 - known[1] + 1].copy()
+    return changed_keys(old, new, r0, r1)
+
+
 def _dirty_range(old: CurveState, new: CurveState, r0: int, r1: int) -> tuple[int, int]:
     """Keys ``a..b`` whose spans can evaluate differently: around every key (or span) that changed."""
     n = new.n_keys
-    changed = changed_keys(old, new, r0, r1)
+    # Over the widest range the answer can span, kept for the table's rows (changed_since).
+    c0, c1 = max(r0 - 1, 0), min(r1 + 1, n - 1)
+    wide = changed_keys(old, new, c0, c1)
+    new._changed = (weakref.ref(old), c0, c1, wide)
+    changed = wide[r0 - c0 : r1 - c0 + 1]
     kinds_old = old.maya_kinds[max(r0 - 1, 0) : r1 + 1]
     kinds_new = new.maya_kinds[max(r0 - 1, 0) : r1 + 1]
     functions_changed = (

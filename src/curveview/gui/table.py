@@ -45,7 +45,7 @@ from curveview.gui.state import (
     HOUDINI,
     MAYA,
     CurveState,
-    changed_keys,
+    changed_since,
     function_label,
     tangent_type_label,
 )
@@ -93,25 +93,11 @@ _FLAGS = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.
 _TEXT_COLUMNS = frozenset(
     i for i, c in enumerate(COLUMNS) if c[0] in ("in_type", "out_type", "function")
 )
-_ROW_ARRAYS = (
-    "frames",
-    "maya_values",
-    "maya_in_angle",
-    "maya_in_weight",
-    "maya_out_angle",
-    "maya_out_weight",
-    "h_values",
-    "h_in_values",
-    "h_in_slope",
-    "h_out_slope",
-    "h_in_accel",
-    "h_out_accel",
-)
 
 
 def changed_rows(old: CurveState, new: CurveState, a: int, b: int) -> list[tuple[int, int]]:
     """Runs ``(lo, hi)`` of rows in ``a..b`` whose shown numbers or types differ between two states."""
-    changed = changed_keys(old, new, a, b, _ROW_ARRAYS)
+    changed = changed_since(old, new, a, b)
     for i in range(a, b + 1):
         if not changed[i - a] and (
             old.maya.keys[i] != new.maya.keys[i] or old.houdini.keys[i] != new.houdini.keys[i]
