@@ -123,6 +123,51 @@ def test_drag_maya_out_handle(window: MainWindow) -> None:
     assert not window.isWindowModified()
 
 
+def test_drag_moves_skip_pyqtgraph_and_land_where_its_events_do(
+    window: MainWindow, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Mid-drag moves go straight to the drag, and give the numbers pyqtgraph's drag events give, Shift included."""
+    plot = window.maya_plot
+    viewport = plot.viewport()
+    left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
+    shift = Qt.KeyboardModifier.ShiftModifier
+    straight = []
+    original = gplots.CurvePlot.drag_moved
+
+    def counted(self, ev):  # type: ignore[no-untyped-def]
+        taken = original(self, ev)
+        straight.append(taken)
+        return taken
+
+    def numbers_along_a_drag() -> list[tuple[float, ...]]:
+        start = data_to_viewport(plot, *maya_out_handle(window, 0))
+        send_mouse(viewport, QEvent.Type.MouseMove, start, none, none)
+        send_mouse(viewport, QEvent.Type.MouseButtonPress, start, left, left)
+        seen = []
+        for i in range(1, 13):
+            pos = QPoint(start.x() - 3 * i, start.y() - 2 * i + (i % 3))
+            mods = shift if i > 8 else Qt.KeyboardModifier.NoModifier
+            send_mouse(viewport, QEvent.Type.MouseMove, pos, none, left, mods)
+            QApplication.processEvents()
+            st = window.model.state()
+            seen.append(
+                (st.maya_out_angle[0], st.maya_out_weight[0], st.h_out_slope[0], st.h_out_accel[0])
+            )
+        send_mouse(viewport, QEvent.Type.MouseButtonRelease, pos, left, none)
+        QApplication.processEvents()
+        window.model.undo_stack.undo()
+        QApplication.processEvents()
+        return seen
+
+    monkeypatch.setattr(gplots.CurvePlot, "drag_moved", counted)
+    fast = numbers_along_a_drag()
+    assert sum(straight) >= 10  # all but the drag's first move went straight to the drag
+    monkeypatch.setattr(gplots.CurvePlot, "drag_moved", lambda self, ev: False)
+    through_pyqtgraph = numbers_along_a_drag()
+    assert fast == through_pyqtgraph
+    assert len(set(fast)) > 6
+
+
 def test_fast_moves_are_all_kept(window: MainWindow) -> None:
     """Moves closer than 10 ms apart are not dropped: the handle is under the pointer when it stops."""
     pg.setConfigOptions(mouseRateLimit=100)  # pyqtgraph's default; the window must undo it

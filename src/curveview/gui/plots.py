@@ -35,7 +35,7 @@ import pyqtgraph as pg
 from numpy.typing import NDArray
 from PySide6.QtCore import QPointF, QRect, QRectF, Qt
 from PySide6.QtGui import QColor, QPen
-from PySide6.QtWidgets import QGraphicsRectItem, QMenu, QWidget
+from PySide6.QtWidgets import QGraphicsRectItem, QGraphicsSceneMouseEvent, QMenu, QWidget
 
 from curveview.gui import theme
 from curveview.gui.items import Axis, BoundsCache, Markers, PixelCurve, axes
@@ -341,6 +341,7 @@ class CurvePlot(pg.PlotWidget):
         self.vb.sigTransformChanged.connect(self._range_changed)
         self.setMouseTracking(True)
         _skip_hover_while_dragging(self.scene())
+        _moves_straight_to_drag(self)
 
     # -- drawing ------------------------------------------------------------------------
 
@@ -806,6 +807,19 @@ class CurvePlot(pg.PlotWidget):
             frame = float(round(frame))
         self.model.insert_key(frame, self.package)
 
+    def drag_moved(self, ev: QGraphicsSceneMouseEvent) -> bool:
+        """A scene mouse move during a key or handle drag, given straight to the drag; False for any other move."""
+        drag = self._drag
+        if (
+            drag is None
+            or drag["mode"] not in ("key", "handle")
+            or ev.buttons() != Qt.MouseButton.LeftButton
+        ):
+            return False
+        ev.accept()
+        self.on_drag(_DragMove(ev))
+        return True
+
     def on_drag(self, ev: object) -> bool:
         """Returns True when the drag edits (keys, handles, box-select); False lets the ViewBox navigate."""
         if ev.isStart():  # type: ignore[attr-defined]
@@ -975,6 +989,53 @@ def _crowding(key_px: FloatArray) -> int:
         return 0
     spacing = float(np.median(np.diff(key_px)))
     return 0 if spacing >= 14.0 else (1 if spacing >= 6.0 else 2)
+
+
+class _DragMove:
+    """A mouse move in the middle of a drag, as :meth:`CurvePlot.on_drag` reads pyqtgraph's MouseDragEvent."""
+
+    __slots__ = ("_event",)
+
+    def __init__(self, event: QGraphicsSceneMouseEvent) -> None:
+        self._event = event
+
+    def scenePos(self) -> QPointF:
+        """Where the mouse is, in scene pixels."""
+        return self._event.scenePos()
+
+    def modifiers(self) -> Qt.KeyboardModifier:
+        """The keyboard modifiers held."""
+        return self._event.modifiers()
+
+    def isStart(self) -> bool:
+        """Never the drag's first move (that one comes through pyqtgraph)."""
+        return False
+
+    def isFinish(self) -> bool:
+        """Never the release (that one comes through pyqtgraph)."""
+        return False
+
+    def accept(self) -> None:
+        """Nothing to accept: the scene event is accepted by the caller."""
+
+
+def _moves_straight_to_drag(plot: CurvePlot) -> None:
+    """While a key or handle is dragged, the scene gives each mouse move straight to the drag.
+
+    For every move pyqtgraph builds a MouseDragEvent and routes it through the
+    scene and the ViewBox, about a fifth of a millisecond on a slow machine;
+    a key or handle drag needs only the scene position and the modifiers.
+    The press, the drag's first move, the release and every other drag still
+    go through pyqtgraph, and QGraphicsView keeps its own record of the last move.
+    """
+    scene = plot.scene()
+    original = scene.mouseMoveEvent
+
+    def move(ev: QGraphicsSceneMouseEvent) -> None:
+        if not plot.drag_moved(ev):
+            original(ev)
+
+    scene.mouseMoveEvent = move
 
 
 def _skip_hover_while_dragging(scene: pg.GraphicsScene) -> None:
