@@ -194,6 +194,7 @@ class CurveState:
     __slots__ = (
         "__weakref__",
         "_active",
+        "_block",
         "_changed",
         "_report",
         "_report_base",
@@ -617,25 +618,39 @@ def build_state(source: Curve, non_weighted: NonWeighted = "default_accel") -> C
     else:
         raise TypeError(f"expected a MayaCurve or a HoudiniChannel, got {type(source).__name__}")
     maya, houdini = state.maya, state.houdini
-    state.frames = maya.frames.copy()
-    state.maya_values = maya.values.copy()
     tan = maya.tangents
-    state.maya_in_angle = tan.in_angle.copy()
-    state.maya_in_weight = tan.in_weight.copy()
-    state.maya_out_angle = tan.out_angle.copy()
-    state.maya_out_weight = tan.out_weight.copy()
+    in_acc, out_acc = houdini.accels
+    # The per-key numbers are rows of one block (in _KEY_ARRAYS order), so that copying a
+    # state and finding which keys an edit changed are one array operation each.
+    state._block = np.array(
+        [
+            maya.frames,
+            maya.values,
+            tan.in_angle,
+            tan.in_weight,
+            tan.out_angle,
+            tan.out_weight,
+            houdini.values,
+            houdini.in_values,
+            houdini.slopes[0],
+            houdini.slopes[1],
+            in_acc,
+            out_acc,
+        ],
+        dtype=np.float64,
+    ).reshape(len(_KEY_ARRAYS), len(maya.keys))
+    _bind_rows(state)
     state.maya_in_computed = tan.in_computed.copy()
     state.maya_out_computed = tan.out_computed.copy()
     state.maya_kinds = maya.span_kinds.copy()
-    state.h_values = houdini.values.copy()
-    state.h_in_values = houdini.in_values.copy()
-    state.h_in_slope = houdini.slopes[0].copy()
-    state.h_out_slope = houdini.slopes[1].copy()
-    in_acc, out_acc = houdini.accels
-    state.h_in_accel = in_acc.copy()
-    state.h_out_accel = out_acc.copy()
     state.h_functions = houdini.functions
     return state
+
+
+def _bind_rows(state: CurveState) -> None:
+    """Point the per-key number attributes (``frames``, ``maya_in_angle``...) at their rows of the block."""
+    for row, name in enumerate(_KEY_ARRAYS):
+        setattr(state, name, state._block[row])
 
 
 def _with_keys(curve: Any, keys: Sequence[Any]) -> Any:
@@ -648,20 +663,25 @@ def _with_keys(curve: Any, keys: Sequence[Any]) -> Any:
     if len(keys) <= 256:
         return curve.replace(keys=tuple(keys))
     new = object.__new__(type(curve))
-    for f in fields(curve):
-        object.__setattr__(new, f.name, getattr(curve, f.name))
+    names = _FIELD_NAMES.get(type(curve))
+    if names is None:
+        names = _FIELD_NAMES[type(curve)] = tuple(f.name for f in fields(curve))
+    for name in names:
+        object.__setattr__(new, name, getattr(curve, name))
     object.__setattr__(new, "keys", tuple(keys))
     return new
 
 
-_STATE_FIELDS = tuple(name for name in CurveState.__slots__ if name != "__weakref__")
+#: Dataclass field names per curve class (dataclasses.fields builds a new tuple per call).
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
 
 
 def _copy_state(state: CurveState) -> CurveState:
     new = CurveState.__new__(CurveState)
-    for name in _STATE_FIELDS:
+    for name in _COPIED_FIELDS:
         value = getattr(state, name)
         setattr(new, name, value.copy() if isinstance(value, np.ndarray) else value)
+    _bind_rows(new)
     new._report = None
     new._report_base = None
     new._window = None
@@ -713,6 +733,12 @@ _KEY_ARRAYS = (
 )
 
 
+#: What _copy_state copies (the per-key numbers come with the block).
+_COPIED_FIELDS = tuple(
+    name for name in CurveState.__slots__ if name != "__weakref__" and name not in _KEY_ARRAYS
+)
+
+
 def changed_keys(
     old: CurveState, new: CurveState, r0: int, r1: int, names: Sequence[str] = _KEY_ARRAYS
 ) -> NDArray[np.bool_]:
@@ -721,8 +747,11 @@ def changed_keys(
     NaN equals NaN here.  The arrays' slices are stacked so that the
     comparison is a few array operations whatever the number of arrays.
     """
-    x = np.array([getattr(old, name)[r0 : r1 + 1] for name in names])
-    y = np.array([getattr(new, name)[r0 : r1 + 1] for name in names])
+    if names is _KEY_ARRAYS:
+        x, y = old._block[:, r0 : r1 + 1], new._block[:, r0 : r1 + 1]
+    else:
+        x = np.array([getattr(old, name)[r0 : r1 + 1] for name in names])
+        y = np.array([getattr(new, name)[r0 : r1 + 1] for name in names])
     same = (x == y) | (np.isnan(x) & np.isnan(y))
     return ~same.all(axis=0)
 
