@@ -235,8 +235,11 @@ def test_expression_segments_kept_as_warnings(corpus: Path) -> None:
     text = "\n".join(doc.warnings)
     for expression in ("$FSTART", "$FEND+1", "'$FEND'", 'chs("../loadslices/file")', "$CG_SHOT"):
         assert expression in text, expression
-    with pytest.warns(cv.UnevaluatedExpressionWarning, match=r"\$FEND\+1"):
+    with pytest.warns(cv.UnevaluatedExpressionWarning) as caught:
         inside = f2.evaluate([100.0, 500.0])
+    said = [str(w.message) for w in caught]
+    assert any("$FEND+1" in m for m in said), said
+    assert any("the last key (frame 1001) uses expression '$FEND'" in m for m in said), said
     assert np.isnan(inside).all()
 
 
