@@ -1,4 +1,4 @@
-"""Device-pixel items: the decimation of dense polylines against a per-column reference."""
+"""Device-pixel items: the decimation of dense polylines against a per-column reference; markers in a partial repaint."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 pytest.importorskip("PySide6.QtWidgets")
 
-from curveview.gui.items import decimate
+from curveview.gui.items import Markers, decimate
 
 
 def reference_decimate(px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -55,3 +55,62 @@ def test_sparse_polylines_are_kept() -> None:
     py = np.sin(px)
     x, y = decimate(px, py)
     assert x is px and y is py
+
+
+def _paint_markers(markers: Markers, exposed: tuple[float, float, float, float] | None) -> bytes:
+    """Paint into an image through a view transform, as QGraphicsView does for an exposed rect (or all)."""
+    from PySide6.QtCore import QRectF
+    from PySide6.QtGui import QImage, QPainter, QTransform
+    from PySide6.QtWidgets import QStyleOptionGraphicsItem
+
+    image = QImage(320, 200, QImage.Format.Format_ARGB32_Premultiplied)
+    image.fill(0)
+    view = QTransform(4.0, 0.0, 0.0, -3.0, 20.0, 180.0)  # frames -> pixels, value up
+    painter = QPainter(image)
+    option = QStyleOptionGraphicsItem()
+    if exposed is not None:
+        device = QRectF(*exposed)
+        painter.setClipRect(device)
+        option.exposedRect = view.inverted()[0].mapRect(device)
+    painter.setTransform(view)
+    markers.paint(painter, option, None)
+    painter.end()
+    return bytes(image.constBits())
+
+
+def _clipped(image_bytes: bytes, exposed: tuple[float, float, float, float]) -> bytes:
+    from PySide6.QtCore import QRectF
+    from PySide6.QtGui import QImage, QPainter
+
+    full = QImage(image_bytes, 320, 200, QImage.Format.Format_ARGB32_Premultiplied)
+    clipped = QImage(320, 200, QImage.Format.Format_ARGB32_Premultiplied)
+    clipped.fill(0)
+    p = QPainter(clipped)
+    p.setClipRect(QRectF(*exposed))
+    p.drawImage(0, 0, full)
+    p.end()
+    return bytes(clipped.constBits())
+
+
+def test_markers_in_time_order_pick_what_a_full_paint_draws(qapp) -> None:  # type: ignore[no-untyped-def]
+    """Markers in time order (the exposed ones picked by a slice) and the same markers shuffled
+    (picked by comparisons) each paint an exposed rect exactly as their paint of every marker,
+    clipped to it."""
+    rng = np.random.default_rng(3)
+    n = 900
+    x = np.sort(rng.uniform(-10.0, 80.0, n))
+    y = rng.uniform(-5.0, 65.0, n)
+    y[::97] = np.nan
+    order = rng.permutation(n)
+    style = [("o", 7, "#e69f00", "#ffffff")]
+    in_order, shuffled = Markers(style), Markers(style)
+    in_order.setData(x, y, update=False)
+    shuffled.setData(x[order], y[order], update=False)
+    assert in_order._x_sorted and not shuffled._x_sorted
+    full = {id(m): _paint_markers(m, None) for m in (in_order, shuffled)}
+    for exposed in ((100.0, 40.0, 30.0, 50.0), (0.0, 0.0, 12.0, 200.0), (250.0, 150.0, 70.0, 50.0)):
+        for markers in (in_order, shuffled):
+            assert _paint_markers(markers, exposed) == _clipped(full[id(markers)], exposed), exposed
+    assert _paint_markers(in_order, (100.0, 40.0, 30.0, 50.0)) != _paint_markers(
+        in_order, (200.0, 40.0, 30.0, 50.0)
+    )  # the rects hold different markers

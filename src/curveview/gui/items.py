@@ -493,6 +493,7 @@ class Markers(_ViewItem):
         # Per marker, the fragment's atlas rectangle and scale (made on first paint after a change).
         self._tail: FloatArray | None = None
         self._draw_all = False  # few finite markers: drawn without picking the exposed ones
+        self._x_sorted = False  # positions in time order: the exposed ones are a slice
 
     def setData(
         self,
@@ -513,6 +514,8 @@ class Markers(_ViewItem):
         self._draw_all = self._x.size <= _DRAW_ALL_MAX and bool(
             np.isfinite(self._x).all() and np.isfinite(self._y).all()
         )
+        # NaN compares false: a NaN position leaves the markers "unsorted" (picked by comparisons).
+        self._x_sorted = not self._draw_all and bool(np.all(self._x[1:] >= self._x[:-1]))
         if update:
             self.update()
 
@@ -551,17 +554,29 @@ class Markers(_ViewItem):
         rect = self.exposed(opt)
         tr = p.transform()
         ok = None
+        rows = slice(None)  # with ok: the markers ok picks from
         if not self._draw_all:
             if rect is not None:
                 mx = self._reach / max(abs(tr.m11()), 1e-300)
                 my = self._reach / max(abs(tr.m22()), 1e-300)
-                # Comparisons with NaN are false and infinities fall outside: no isfinite pass.
-                ok = (
-                    (x >= rect.left() - mx)
-                    & (x <= rect.right() + mx)
-                    & (y >= rect.top() - my)
-                    & (y <= rect.bottom() + my)
-                )
+                left, right = rect.left() - mx, rect.right() + mx
+                if self._x_sorted:
+                    # Keys in time order: the exposed columns are a slice (the same markers
+                    # as the comparisons below pick, without a pass over every marker).
+                    rows = slice(
+                        int(x.searchsorted(left, side="left")),
+                        int(x.searchsorted(right, side="right")),
+                    )
+                    x, y = x[rows], y[rows]
+                    ok = (y >= rect.top() - my) & (y <= rect.bottom() + my)
+                else:
+                    # Comparisons with NaN are false and infinities fall outside: no isfinite pass.
+                    ok = (
+                        (x >= left)
+                        & (x <= right)
+                        & (y >= rect.top() - my)
+                        & (y <= rect.bottom() + my)
+                    )
             else:
                 ok = np.isfinite(x) & np.isfinite(y)
             if not ok.any():
@@ -586,7 +601,7 @@ class Markers(_ViewItem):
         px, py = _map(tr, x, y)
         frags[:, 0] = px
         frags[:, 1] = py
-        frags[:, 2:10] = tail if ok is None else tail[ok]
+        frags[:, 2:10] = tail if ok is None else tail[rows][ok]
         # Nothing may raise between save and restore: an unbalanced painter takes Qt down.
         p.save()
         p.resetTransform()
