@@ -40,6 +40,7 @@ _DECIMATE_MIN = 64  # fewer points are drawn as they are
 # costs more than drawing the few outside it.
 _DRAW_ALL_MAX = 64
 _LIMIT = 2.0**24  # device pixels: keeps far-off points from overflowing Qt's fixed-point rasteriser
+_ANTIALIASING = QPainter.RenderHint.Antialiasing  # looked up once (a paint sets it per item)
 
 
 def _to_device(painter: QPainter, x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -99,7 +100,7 @@ class _ViewItem(pg.GraphicsObject):
         rect = getattr(opt, "exposedRect", None)
         if rect is None or rect.isEmpty():
             return self.viewRect()
-        return QRectF(rect)
+        return rect  # already the item's own copy
 
     def viewRangeChanged(self) -> None:
         """Follow the view: the item's bounds are what is visible."""
@@ -254,7 +255,7 @@ class PixelCurve(_ViewItem):
         p.save()
         try:
             p.resetTransform()
-            p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            p.setRenderHint(_ANTIALIASING, True)
             if self._pairs:
                 groups = [(self._pen, slice(None))]
                 if group is not None and group.any():
@@ -271,7 +272,8 @@ class PixelCurve(_ViewItem):
             else:
                 p.setPen(self._pen)
                 # Infinities were clipped to the device limit: only NaN breaks the line.
-                if not np.isnan(py).any():
+                # Clipped to +-_LIMIT, the points' sum is NaN only where one of them is.
+                if not math.isnan(float(py.sum())):
                     polyline = _polygon(px, py)
                     for dx, dy in offsets:
                         p.translate(dx, dy)
@@ -309,7 +311,7 @@ class PixelCurve(_ViewItem):
         p.save()
         try:
             p.resetTransform()
-            p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            p.setRenderHint(_ANTIALIASING, True)
             for pen, rows in groups:
                 if rows.shape[0] == 0:
                     continue  # an empty primitive array must never reach Qt
@@ -350,7 +352,7 @@ class PixelCurve(_ViewItem):
             span = b - a
             if not math.isfinite(span) or n > 2.5 * max(span, 1.0):
                 return False
-        if np.isnan(y).any():
+        if math.isnan(float(y.sum())):  # NaN (or infinities both ways): the general path
             return False
         polygon = pg.functions.create_qpolygonf(n)
         view = pg.functions.ndarray_from_qpolygonf(polygon)
@@ -362,7 +364,7 @@ class PixelCurve(_ViewItem):
         p.save()
         try:
             p.resetTransform()
-            p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            p.setRenderHint(_ANTIALIASING, True)
             p.setPen(self._pen)
             for dx, dy in offsets:
                 p.translate(dx, dy)
