@@ -60,6 +60,23 @@ def random_maya(rng: np.random.Generator, n: int, weighted: bool, pre: str, post
     )
 
 
+#: The per-key numbers the table and the repaint compare between states.
+KEY_NUMBERS = [
+    "frames",
+    "maya_values",
+    "maya_in_angle",
+    "maya_in_weight",
+    "maya_out_angle",
+    "maya_out_weight",
+    "h_values",
+    "h_in_values",
+    "h_in_slope",
+    "h_out_slope",
+    "h_in_accel",
+    "h_out_accel",
+]
+
+
 def assert_same_state(local: gs.CurveState, full: gs.CurveState) -> None:
     for name in ARRAYS:
         np.testing.assert_allclose(
@@ -141,12 +158,22 @@ def test_local_edit_equals_whole_rebuild(
     np.testing.assert_allclose(m, full.maya.evaluate(frames), atol=1e-12, equal_nan=True)
     np.testing.assert_allclose(h, full.houdini.evaluate(frames), atol=1e-12, equal_nan=True)
     assert_same_report(after.report, cv.compare(full.maya, full.houdini))
-    # What the edit remembers of which keys changed is what comparing the two states finds.
+    # The block the comparisons read holds the numbers the state shows.
+    for row, name in enumerate(KEY_NUMBERS):
+        np.testing.assert_array_equal(after._block[row], getattr(after, name), err_msg=name)
+    # What the edit remembers of which keys changed is what comparing the two states'
+    # numbers, array by array, finds.
     for r0 in range(max(a - 1, 0), b + 1):
         for r1 in range(r0, min(b + 1, n - 1) + 1):
-            np.testing.assert_array_equal(
-                gs.changed_since(before, after, r0, r1), gs.changed_keys(before, after, r0, r1)
-            )
+            expected = np.zeros(r1 - r0 + 1, dtype=bool)
+            for name in KEY_NUMBERS:
+                old_numbers = getattr(before, name)[r0 : r1 + 1]
+                new_numbers = getattr(after, name)[r0 : r1 + 1]
+                expected |= ~(
+                    (old_numbers == new_numbers) | (np.isnan(old_numbers) & np.isnan(new_numbers))
+                )
+            np.testing.assert_array_equal(gs.changed_since(before, after, r0, r1), expected)
+            np.testing.assert_array_equal(gs.changed_keys(before, after, r0, r1), expected)
     # Asked twice (as both plots do), the handle flags are those of a fresh state.
     keys = np.arange(max(i - 1, 0), min(i + 2, n), dtype=np.intp)
     assert after.handle_active(keys) is after.handle_active(keys)

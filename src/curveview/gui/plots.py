@@ -1023,7 +1023,7 @@ def _moves_straight_to_drag(plot: CurvePlot) -> None:
     """While a key or handle is dragged, the scene gives each mouse move straight to the drag.
 
     For every move pyqtgraph builds a MouseDragEvent and routes it through the
-    scene and the ViewBox, about a fifth of a millisecond on a slow machine;
+    scene and the ViewBox (about 0.15 ms a move on this project's machine);
     a key or handle drag needs only the scene position and the modifiers.
     The press, the drag's first move, the release and every other drag still
     go through pyqtgraph, and QGraphicsView keeps its own record of the last move.

@@ -739,19 +739,13 @@ _COPIED_FIELDS = tuple(
 )
 
 
-def changed_keys(
-    old: CurveState, new: CurveState, r0: int, r1: int, names: Sequence[str] = _KEY_ARRAYS
-) -> NDArray[np.bool_]:
-    """Which keys ``r0..r1`` differ between two states in any of the per-key arrays ``names``.
+def changed_keys(old: CurveState, new: CurveState, r0: int, r1: int) -> NDArray[np.bool_]:
+    """Which keys ``r0..r1`` differ between two states in any of their per-key numbers (``_KEY_ARRAYS``).
 
-    NaN equals NaN here.  The arrays' slices are stacked so that the
+    NaN equals NaN here.  The numbers are rows of each state's block, so the
     comparison is a few array operations whatever the number of arrays.
     """
-    if names is _KEY_ARRAYS:
-        x, y = old._block[:, r0 : r1 + 1], new._block[:, r0 : r1 + 1]
-    else:
-        x = np.array([getattr(old, name)[r0 : r1 + 1] for name in names])
-        y = np.array([getattr(new, name)[r0 : r1 + 1] for name in names])
+    x, y = old._block[:, r0 : r1 + 1], new._block[:, r0 : r1 + 1]
     same = (x == y) | (np.isnan(x) & np.isnan(y))
     return ~same.all(axis=0)
 
