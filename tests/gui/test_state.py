@@ -60,20 +60,9 @@ def random_maya(rng: np.random.Generator, n: int, weighted: bool, pre: str, post
     )
 
 
-#: The per-key numbers the table and the repaint compare between states.
+#: The per-key numbers the table and the repaint compare between states (the float arrays).
 KEY_NUMBERS = [
-    "frames",
-    "maya_values",
-    "maya_in_angle",
-    "maya_in_weight",
-    "maya_out_angle",
-    "maya_out_weight",
-    "h_values",
-    "h_in_values",
-    "h_in_slope",
-    "h_out_slope",
-    "h_in_accel",
-    "h_out_accel",
+    name for name in ARRAYS if name not in ("maya_in_computed", "maya_out_computed", "maya_kinds")
 ]
 
 
