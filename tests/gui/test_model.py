@@ -6,7 +6,9 @@ Expected numbers come from the core's formulas (``curveview.maya_to_houdini``,
 
 from __future__ import annotations
 
+import gc
 import math
+import weakref
 from dataclasses import replace
 
 import numpy as np
@@ -113,6 +115,35 @@ def test_a_drag_is_one_undo_step(model: EditorModel) -> None:
     model.undo_stack.undo()
     model.undo_stack.undo()
     assert_exactly(before, snapshot(model))
+
+
+def test_a_drag_keeps_only_its_first_and_last_state(model: EditorModel) -> None:
+    """The states of a drag's intermediate moves are freed: a long drag does not grow memory.
+
+    (Merging through QUndoStack.push kept every merged Python command, and so
+    every move's states, alive: about 0.2 MB a move on a 2,000-key curve.)
+    """
+    from curveview.gui.commands import StateCommand
+
+    model.begin_drag()
+    moves = []
+    for k in range(30):
+        model.set_handle(MAYA, 0, "out", 4.0 + 0.1 * k, 1.0 + 0.05 * k)
+        moves.append(weakref.ref(model.state()))
+    model.end_drag()
+    gc.collect()
+    assert model.undo_stack.count() == 1
+    alive = [i for i, ref in enumerate(moves) if ref() is not None]
+    assert alive == [len(moves) - 1], (
+        alive
+    )  # only the drag's result (the before state is not a move)
+    commands = [o for o in gc.get_objects() if isinstance(o, StateCommand) and o.model is model]
+    assert len(commands) == 1
+    # The one command still undoes the whole drag and redoes its last move.
+    last = model.state()
+    model.undo_stack.undo()
+    model.undo_stack.redo()
+    assert model.state() is last
 
 
 def test_typed_weight_updates_houdini(model: EditorModel) -> None:

@@ -3,7 +3,11 @@
 A command keeps the curve states before and after the edit (states are
 immutable, see :mod:`curveview.gui.state`), so undo and redo restore every
 number exactly, bit for bit, without converting anything again.  The moves of
-one drag merge into one command.
+one drag merge into one command: :func:`push` folds each move into the
+drag's command itself instead of letting QUndoStack merge it.  PySide keeps
+every Python command QUndoStack merges and deletes alive (the stack's wrapper
+still holds it), so merging through ``QUndoStack.push`` kept every move's
+states: about 0.2 MB a move on a 2,000-key curve, never freed.
 """
 
 # Qt and pyqtgraph names (mouseDragEvent, sigRangeChanged...) are camelCase.
@@ -13,7 +17,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from PySide6.QtGui import QUndoCommand
+from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from curveview.gui.state import CurveState
 
@@ -88,17 +92,46 @@ class StateCommand(QUndoCommand):
         """Commands of one drag share an id so that they merge."""
         return MERGE_ID if self.merge is not None else -1
 
+    def merges(self, other: QUndoCommand) -> bool:
+        """Whether ``other`` is a later move of the same drag on the same curve."""
+        return (
+            isinstance(other, StateCommand)
+            and self.merge is not None
+            and other.merge == self.merge
+            and other.index == self.index
+        )
+
     def mergeWith(self, other: QUndoCommand) -> bool:
         """Absorb the next move of the same drag."""
-        if (
-            not isinstance(other, StateCommand)
-            or other.merge != self.merge
-            or other.index != self.index
-        ):
+        if not self.merges(other):
             return False
+        assert isinstance(other, StateCommand)
         self.after = other.after
         self.dirty = _union(self.dirty, other.dirty)
         return True
+
+
+def push(stack: QUndoStack, command: QUndoCommand) -> None:
+    """Do ``command`` and put it on ``stack``, as ``stack.push`` does, merging a drag's moves here.
+
+    A move of the drag whose command is on top of the stack is done and
+    absorbed into that command, under the conditions QUndoStack itself
+    merges on (nothing to redo, the top is not the saved state); every other
+    command goes through ``stack.push``.  Merging here rather than in Qt
+    lets each move's command and states be freed (see the module notes).
+    """
+    index = stack.index()
+    top = stack.command(index - 1) if index > 0 else None
+    if (
+        isinstance(top, StateCommand)
+        and index == stack.count()
+        and index != stack.cleanIndex()
+        and top.merges(command)
+    ):
+        command.redo()
+        top.mergeWith(command)
+        return
+    stack.push(command)
 
 
 class DocumentCommand(QUndoCommand):

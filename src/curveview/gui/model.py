@@ -29,7 +29,7 @@ from PySide6.QtGui import QUndoStack
 from curveview.bridge import to_maya
 from curveview.convert import accel_from_ratio, houdini_to_maya, maya_to_houdini
 from curveview.document import Document
-from curveview.gui.commands import DocumentCommand, StateCommand
+from curveview.gui.commands import DocumentCommand, StateCommand, push
 from curveview.gui.state import (
     HOUDINI,
     MAYA,
@@ -304,8 +304,9 @@ class EditorModel(QObject):
         text: str,
         selection: tuple[frozenset[int], frozenset[int]] | None = None,
     ) -> None:
-        self.undo_stack.push(
-            StateCommand(self, self.current, state, new_state, dirty, text, self._merge, selection)
+        push(
+            self.undo_stack,
+            StateCommand(self, self.current, state, new_state, dirty, text, self._merge, selection),
         )
 
     def edit_keys(self, changes: dict[int, Any], text: str) -> bool:
