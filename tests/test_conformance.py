@@ -66,6 +66,31 @@ def test_every_case_matches_animx(
     assert not failures, f"{len(failures)} cases off (worst {worst:.3g}): {failures[:10]}"
 
 
+def test_few_frames_solved_with_houdini_match_animx(
+    conformance_cases: list[dict[str, Any]],
+) -> None:
+    """Frames evaluated a few at a time beside the Houdini conversion (one kernel pass, as a drag does) match AnimX too."""
+    failures = []
+    fused = 0
+    for case in conformance_cases:
+        curve = build(case, leave_computed=False)
+        channel = cv.to_houdini(curve)
+        frames = np.array(case["frames"])
+        expected = np.array(case["values"])
+        inside = (frames >= curve.frames[0]) & (frames <= curve.frames[-1])
+        order = np.flatnonzero(inside)[np.argsort(frames[inside], kind="stable")]
+        for chunk in np.array_split(order, max(1, order.size // 6)):
+            if chunk.size == 0:
+                continue
+            fused += channel.kernel_job(frames[chunk]) is not None
+            got, _ = cv.bridge.evaluate_both(curve, channel, frames[chunk])
+            error = np.abs(got - expected[chunk]) / np.maximum(1.0, np.abs(expected[chunk]))
+            if error.max() > TOLERANCE:
+                failures.append(f"{case['id']}: off by {error.max():.3g}")
+    assert fused > 1000
+    assert not failures, failures[:10]
+
+
 def test_computed_tangents_match_animx(conformance_cases: list[dict[str, Any]]) -> None:
     checked = 0
     failures = []

@@ -19,6 +19,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from curveview import kernels
 from curveview.convert import houdini_to_maya, maya_to_houdini
 from curveview.houdini import (
     APPROXIMATE_FUNCTIONS,
@@ -421,6 +422,31 @@ class Report:
                 f"{s.max_abs_error:>10.3g}  {s.at_frame:>9g}  {reasons}"
             )
         return "\n".join(lines)
+
+
+def evaluate_both(
+    maya: MayaCurve, houdini: HoudiniChannel, frames: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """``maya.evaluate(frames)`` and ``houdini.evaluate(frames)``, bit for bit, in one kernel pass when few.
+
+    For a handful of frames inside both curves' keys, both packages' span
+    solves run as one (:func:`curveview.kernels.eval_spans_together`), which
+    halves their fixed numpy cost: what a drag re-evaluates after each edit.
+    Anything else is evaluated by each curve as usual.
+
+    Parameters
+    ----------
+    maya, houdini
+        The curves (Maya frames, and Houdini frames: frame 1 is time 0).
+    frames
+        Sample frames, 1-d.
+    """
+    maya_job = maya.kernel_job(frames)
+    houdini_job = houdini.kernel_job(frames) if maya_job is not None else None
+    if maya_job is None or houdini_job is None:
+        return maya.evaluate(frames), houdini.evaluate(frames)
+    maya_values, houdini_values = kernels.eval_spans_together([maya_job, houdini_job])
+    return maya.finish_job(maya_values, maya_job), houdini.finish_job(houdini_values, houdini_job)
 
 
 def _json_number(x: float) -> float | None:

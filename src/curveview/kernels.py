@@ -18,8 +18,11 @@ the working set in cache.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from itertools import pairwise
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -295,6 +298,52 @@ def eval_spans(polys: SpanPolys, span: NDArray[np.intp], seconds: FloatArray) ->
             (polys.c3.take(idx) * u + polys.c2.take(idx)) * u + polys.c1.take(idx)
         ) * u + polys.c0.take(idx)
     return out
+
+
+def eval_spans_together(
+    jobs: Sequence[tuple[SpanPolys, NDArray[np.intp], FloatArray]],
+) -> list[FloatArray]:
+    """:func:`eval_spans` of several curves in one pass, for few samples.
+
+    Each job is ``(polys, span, seconds)``.  The spans of all jobs are put
+    end to end and evaluated with one set of numpy calls; every operation is
+    element-wise with a fixed number of Newton steps, so each value is, bit
+    for bit, the one :func:`eval_spans` gives for its own job.  Worth it when
+    the calls' fixed cost outweighs the work: both packages' few samples
+    after a drag's edit (two Newton solves cost twice one).
+
+    Returns
+    -------
+    list of ndarray
+        The values of each job, in order.
+    """
+    total = sum(seconds.size for _, _, seconds in jobs)
+    if len(jobs) < 2 or total > CHUNK:
+        return [eval_spans(*job) for job in jobs]
+
+    def joined(name: str) -> NDArray[Any]:
+        return np.concatenate([getattr(polys, name) for polys, _, _ in jobs])
+
+    merged = SpanPolys(
+        t0=joined("t0"),
+        dt=joined("dt"),
+        a1=joined("a1"),
+        a2=joined("a2"),
+        a3=joined("a3"),
+        c0=joined("c0"),
+        c1=joined("c1"),
+        c2=joined("c2"),
+        c3=joined("c3"),
+        identity=joined("identity"),
+        all_identity=all(polys.all_identity for polys, _, _ in jobs),
+    )
+    spans, bounds, offset = [], [0], 0
+    for polys, span, seconds in jobs:
+        spans.append(span + offset if offset else span)
+        offset += polys.t0.size
+        bounds.append(bounds[-1] + seconds.size)
+    values = eval_spans(merged, np.concatenate(spans), np.concatenate([j[2] for j in jobs]))
+    return [values[a:b] for a, b in pairwise(bounds)]
 
 
 def eval_sorted(polys: SpanPolys, key_seconds: FloatArray, seconds: FloatArray) -> FloatArray:

@@ -585,10 +585,18 @@ class MayaCurve:
             for k in np.flatnonzero(hi > lo):
                 result[lo[k] : hi[k]] = values[k]
             return result
-        # The span whose left key is at or before t.
-        span = np.searchsorted(times, t, side="right") - 1
-        np.minimum(np.maximum(span, 0, out=span), n - 2, out=span)
-        result = kernels.eval_spans(self._polys, span, t)
+        span = self._span_of(t)
+        return self._at_keys(kernels.eval_spans(self._polys, span, t), t, span)
+
+    def _span_of(self, t: FloatArray) -> NDArray[np.intp]:
+        """The span whose left key is at or before each time (clipped to the spans)."""
+        span = np.searchsorted(self.seconds, t, side="right") - 1
+        np.minimum(np.maximum(span, 0, out=span), len(self.seconds) - 2, out=span)
+        return span
+
+    def _at_keys(self, result: FloatArray, t: FloatArray, span: NDArray[np.intp]) -> FloatArray:
+        """``result`` (span values at ``t``) with a key's value at its time (within 1e-10 s), in place."""
+        times, values = self.seconds, self.values
         near_left = np.abs(t - times[span]) <= _TIME_EPS
         near_right = np.abs(times[span + 1] - t) <= _TIME_EPS
         if near_left.any():
@@ -596,6 +604,39 @@ class MayaCurve:
         if near_right.any():
             result[near_right] = values[span[near_right] + 1]
         return result
+
+    def kernel_job(
+        self, frames: FloatArray
+    ) -> tuple[kernels.SpanPolys, NDArray[np.intp], FloatArray] | None:
+        """The span kernel's work for :meth:`evaluate` at ``frames`` (1-d), or None if it takes another path.
+
+        With the values ``v`` of :func:`kernels.eval_spans` on it (or of
+        :func:`kernels.eval_spans_together`), ``finish_job(v, job)`` is, bit for
+        bit, ``evaluate(frames)``.  None means: evaluate as usual (one key,
+        samples outside the keys, or enough samples for the per-span path).
+        """
+        t = (
+            np.asarray(frames, dtype=np.float64) / self.fps
+        )  # as evaluate() turns frames into seconds
+        times = self.seconds
+        n = len(times)
+        if (
+            n < 2
+            or t.ndim != 1
+            or t.size == 0
+            or not (t.min() >= times[0] and t.max() <= times[-1])
+        ):
+            return None
+        if kernels.is_sorted(t) and kernels.should_use_sorted(t.size, n - 1):
+            return None
+        return self._polys, self._span_of(t), t
+
+    def finish_job(
+        self, values: FloatArray, job: tuple[kernels.SpanPolys, NDArray[np.intp], FloatArray]
+    ) -> FloatArray:
+        """:meth:`evaluate`'s values from the span kernel's ``values`` for ``job`` (see :meth:`kernel_job`)."""
+        _, span, t = job
+        return self._at_keys(values, t, span)
 
     def _evaluate_infinity(self, t: FloatArray, mode: str, is_pre: bool) -> FloatArray:
         times, values = self.seconds, self.values

@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from curveview import bridge
-from curveview.bridge import SegmentReport, compare, to_houdini, to_maya
+from curveview.bridge import SegmentReport, compare, evaluate_both, to_houdini, to_maya
 from curveview.convert import houdini_to_maya, maya_to_houdini
 from curveview.houdini import (
     APPROXIMATE_FUNCTIONS,
@@ -390,15 +390,19 @@ class CurveState:
             if n <= 8:
                 return self.maya.evaluate(x), self.houdini.evaluate(x)
             first, last = self.frames[0], self.frames[-1]
+            lo = int(np.searchsorted(self.frames, x[0], side="right")) - 1
+            hi = int(np.searchsorted(self.frames, x[-1], side="left"))
+            lo, hi = max(lo, 0), min(hi, n - 1)
+            maya_sub, houdini_sub = self.window(lo, hi)
+            if first <= x[0] and x[-1] <= last:
+                # Every frame inside the keys: the window's curves, both solved in one pass
+                # when the frames are few (what each move of a drag re-evaluates).
+                return evaluate_both(maya_sub, houdini_sub, x)
             maya_out = np.empty(x.shape)
             houdini_out = np.empty(x.shape)
             pre = x < first
             post = x > last
             inside = ~(pre | post)
-            lo = int(np.searchsorted(self.frames, x[0], side="right")) - 1
-            hi = int(np.searchsorted(self.frames, x[-1], side="left"))
-            lo, hi = max(lo, 0), min(hi, n - 1)
-            maya_sub, houdini_sub = self.window(lo, hi)
             local = inside.copy()
             maya_local = local.copy()
             houdini_local = local.copy()
