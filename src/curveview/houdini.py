@@ -385,14 +385,8 @@ class HoudiniChannel:
         if kernels.is_sorted(t) and kernels.should_use_sorted(t.size, n - 1):
             out = kernels.eval_sorted(self._polys, times, t)
         else:
-            out = kernels.eval_spans(self._polys, self._span_of(t), t)
+            out = kernels.eval_spans(self._polys, kernels.span_index(times, t), t)
         return self._at_end(out, t)
-
-    def _span_of(self, t: FloatArray) -> NDArray[np.intp]:
-        """The segment whose start key is at or before each time (clipped to the segments)."""
-        span = np.searchsorted(self.seconds, t, side="right") - 1
-        np.minimum(np.maximum(span, 0, out=span), len(self.seconds) - 2, out=span)
-        return span
 
     def _at_end(self, out: FloatArray, t: FloatArray) -> FloatArray:
         """At the last key there is no segment to start: its own value (in place)."""
@@ -401,9 +395,7 @@ class HoudiniChannel:
             out[at_end] = self.values[-1]
         return out
 
-    def kernel_job(
-        self, frames: FloatArray
-    ) -> tuple[kernels.SpanPolys, NDArray[np.intp], FloatArray] | None:
+    def kernel_job(self, frames: FloatArray) -> kernels.SpanJob | None:
         """The span kernel's work for :meth:`evaluate` at ``frames`` (1-d), or None if it takes another path.
 
         With the values ``v`` of :func:`kernels.eval_spans` on it (or of
@@ -412,25 +404,14 @@ class HoudiniChannel:
         samples outside the keys, an expression curveview does not evaluate,
         or enough samples for the per-segment path).
         """
-        t = (np.asarray(frames, dtype=np.float64) - 1.0) / self.fps  # as evaluate() does
-        times = self.seconds
-        n = len(times)
-        if (
-            n < 2
-            or t.ndim != 1
-            or t.size == 0
-            or not (t.min() >= times[0] and t.max() <= times[-1])
-        ):
-            return None
+        t = (np.asarray(frames, dtype=np.float64) - 1.0) / self.fps  # as evaluate() makes seconds
         if None in self.functions or self.last_expression_unevaluated:
             return None  # evaluate() warns about these
-        if kernels.is_sorted(t) and kernels.should_use_sorted(t.size, n - 1):
+        if not kernels.takes_gathered_path(self.seconds, t):
             return None
-        return self._polys, self._span_of(t), t
+        return self._polys, kernels.span_index(self.seconds, t), t
 
-    def finish_job(
-        self, values: FloatArray, job: tuple[kernels.SpanPolys, NDArray[np.intp], FloatArray]
-    ) -> FloatArray:
+    def finish_job(self, values: FloatArray, job: kernels.SpanJob) -> FloatArray:
         """:meth:`evaluate`'s values from the span kernel's ``values`` for ``job`` (see :meth:`kernel_job`)."""
         return self._at_end(values, job[2])
 

@@ -84,6 +84,10 @@ class SpanPolys:
         return table
 
 
+#: The span kernel's work for some samples: ``(polys, span index of each sample, seconds)``.
+SpanJob = tuple[SpanPolys, NDArray[np.intp], FloatArray]
+
+
 #: Time coefficients (A1, A2, A3) of ``u = s``, as a column that broadcasts against ``(3, n)``.
 IDENTITY_TIME = np.array([[1.0], [0.0], [0.0]])
 
@@ -301,7 +305,7 @@ def eval_spans(polys: SpanPolys, span: NDArray[np.intp], seconds: FloatArray) ->
 
 
 def eval_spans_together(
-    jobs: Sequence[tuple[SpanPolys, NDArray[np.intp], FloatArray]],
+    jobs: Sequence[SpanJob],
 ) -> list[FloatArray]:
     """:func:`eval_spans` of several curves in one pass, for few samples.
 
@@ -428,6 +432,27 @@ def make_polys(
         identity=np.ascontiguousarray(identity),
         all_identity=bool(identity.all()),
     )
+
+
+def span_index(key_seconds: FloatArray, seconds: FloatArray) -> NDArray[np.intp]:
+    """The span whose left key is at or before each time, clipped to the spans."""
+    span = np.searchsorted(key_seconds, seconds, side="right") - 1
+    np.minimum(np.maximum(span, 0, out=span), key_seconds.size - 2, out=span)
+    return span
+
+
+def takes_gathered_path(key_seconds: FloatArray, seconds: FloatArray) -> bool:
+    """Whether 1-d ``seconds`` all lie within the keys and are evaluated per sample (:func:`eval_spans`).
+
+    The evaluators take :func:`eval_sorted` instead for many sorted samples
+    per span, and other paths for one key or for times outside the keys.
+    """
+    n = key_seconds.size
+    if n < 2 or seconds.ndim != 1 or seconds.size == 0:
+        return False
+    if not (seconds.min() >= key_seconds[0] and seconds.max() <= key_seconds[-1]):
+        return False
+    return not (is_sorted(seconds) and should_use_sorted(seconds.size, n - 1))
 
 
 def should_use_sorted(n_samples: int, n_spans: int) -> bool:

@@ -585,14 +585,8 @@ class MayaCurve:
             for k in np.flatnonzero(hi > lo):
                 result[lo[k] : hi[k]] = values[k]
             return result
-        span = self._span_of(t)
+        span = kernels.span_index(times, t)
         return self._at_keys(kernels.eval_spans(self._polys, span, t), t, span)
-
-    def _span_of(self, t: FloatArray) -> NDArray[np.intp]:
-        """The span whose left key is at or before each time (clipped to the spans)."""
-        span = np.searchsorted(self.seconds, t, side="right") - 1
-        np.minimum(np.maximum(span, 0, out=span), len(self.seconds) - 2, out=span)
-        return span
 
     def _at_keys(self, result: FloatArray, t: FloatArray, span: NDArray[np.intp]) -> FloatArray:
         """``result`` (span values at ``t``) with a key's value at its time (within 1e-10 s), in place."""
@@ -605,9 +599,7 @@ class MayaCurve:
             result[near_right] = values[span[near_right] + 1]
         return result
 
-    def kernel_job(
-        self, frames: FloatArray
-    ) -> tuple[kernels.SpanPolys, NDArray[np.intp], FloatArray] | None:
+    def kernel_job(self, frames: FloatArray) -> kernels.SpanJob | None:
         """The span kernel's work for :meth:`evaluate` at ``frames`` (1-d), or None if it takes another path.
 
         With the values ``v`` of :func:`kernels.eval_spans` on it (or of
@@ -615,25 +607,12 @@ class MayaCurve:
         bit, ``evaluate(frames)``.  None means: evaluate as usual (one key,
         samples outside the keys, or enough samples for the per-span path).
         """
-        t = (
-            np.asarray(frames, dtype=np.float64) / self.fps
-        )  # as evaluate() turns frames into seconds
-        times = self.seconds
-        n = len(times)
-        if (
-            n < 2
-            or t.ndim != 1
-            or t.size == 0
-            or not (t.min() >= times[0] and t.max() <= times[-1])
-        ):
+        t = np.asarray(frames, dtype=np.float64) / self.fps  # as evaluate() makes seconds
+        if not kernels.takes_gathered_path(self.seconds, t):
             return None
-        if kernels.is_sorted(t) and kernels.should_use_sorted(t.size, n - 1):
-            return None
-        return self._polys, self._span_of(t), t
+        return self._polys, kernels.span_index(self.seconds, t), t
 
-    def finish_job(
-        self, values: FloatArray, job: tuple[kernels.SpanPolys, NDArray[np.intp], FloatArray]
-    ) -> FloatArray:
+    def finish_job(self, values: FloatArray, job: kernels.SpanJob) -> FloatArray:
         """:meth:`evaluate`'s values from the span kernel's ``values`` for ``job`` (see :meth:`kernel_job`)."""
         _, span, t = job
         return self._at_keys(values, t, span)
