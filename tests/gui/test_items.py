@@ -1,4 +1,4 @@
-"""Device-pixel items: the decimation of dense polylines against a per-column reference; markers in a partial repaint."""
+"""Device-pixel items: the decimation of dense polylines against a per-column reference; lines and markers in a partial repaint."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 pytest.importorskip("PySide6.QtWidgets")
 
-from curveview.gui.items import Markers, decimate
+from curveview.gui.items import Markers, PixelCurve, decimate
 
 
 def reference_decimate(px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -114,3 +114,54 @@ def test_markers_in_time_order_pick_what_a_full_paint_draws(qapp) -> None:  # ty
     assert _paint_markers(in_order, (100.0, 40.0, 30.0, 50.0)) != _paint_markers(
         in_order, (200.0, 40.0, 30.0, 50.0)
     )  # the rects hold different markers
+
+
+def _paint_curve(curve: PixelCurve, exposed: tuple[float, float, float, float] | None) -> bytes:
+    """Paint a line into an image through a view transform, for an exposed rect (or all)."""
+    from PySide6.QtCore import QRectF
+    from PySide6.QtGui import QImage, QPainter, QTransform
+    from PySide6.QtWidgets import QStyleOptionGraphicsItem
+
+    image = QImage(320, 200, QImage.Format.Format_ARGB32_Premultiplied)
+    image.fill(0)
+    view = QTransform(4.0, 0.0, 0.0, -3.0, 10.0, 190.0)  # frames -> pixels, value up
+    painter = QPainter(image)
+    option = QStyleOptionGraphicsItem()
+    if exposed is not None:
+        device = QRectF(*exposed)
+        painter.setClipRect(device)
+        option.exposedRect = view.inverted()[0].mapRect(device)
+    painter.setTransform(view)
+    curve.paint(painter, option, None)
+    painter.end()
+    return bytes(image.constBits())
+
+
+def _evenly_dense(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Three samples a pixel column across the line: decimated when drawn whole."""
+    x = np.sort(rng.uniform(0.0, 75.0, 900))
+    return x, 30.0 + 20.0 * np.sin(x / 3.0) + rng.normal(0.0, 2.0, x.size)
+
+
+def _dense_in_one_place(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Sparse on the whole (not decimated when drawn whole) but 20 samples a column in 5 frames."""
+    x = np.sort(np.concatenate([np.linspace(0.0, 75.0, 300), rng.uniform(30.0, 35.0, 400)]))
+    return x, 30.0 + 20.0 * np.sin(x / 3.0) + rng.normal(0.0, 2.0, x.size)
+
+
+@pytest.mark.parametrize("make", [_evenly_dense, _dense_in_one_place])
+@pytest.mark.parametrize("width", [1, 2])
+def test_a_partial_repaint_of_a_line_draws_what_a_full_paint_draws(qapp, make, width) -> None:  # type: ignore[no-untyped-def]
+    """Whether a line is decimated is decided on the whole line, not on the part a repaint exposes.
+
+    A narrow exposed rect holds few samples, a wide one many; either way its
+    pixels must be those of the whole line painted and clipped to it (a drag
+    repaints only such rects, and what it leaves must match a fresh paint).
+    """
+    x, y = make(np.random.default_rng(7))
+    curve = PixelCurve("#e69f00", width=width)
+    curve.setData(x, y, update=False)
+    full = _paint_curve(curve, None)
+    for exposed in ((140.0, 0.0, 6.0, 200.0), (130.0, 0.0, 40.0, 200.0), (20.0, 0.0, 3.0, 200.0)):
+        assert _paint_curve(curve, exposed) == _clipped(full, exposed), exposed
+    assert _paint_curve(curve, (140.0, 0.0, 6.0, 200.0)) != _clipped(full, (20.0, 0.0, 3.0, 200.0))

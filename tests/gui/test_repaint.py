@@ -140,3 +140,27 @@ def test_the_check_sees_a_repaint_that_is_too_small(
     monkeypatch.setattr(viewport, "update", shrunk)
     stale = _stale_pixels_mid_drag(window, window.maya_plot, 203)
     assert stale["maya"] > 0
+
+
+def test_a_drag_on_a_dense_curve_leaves_what_a_full_repaint_draws(window: MainWindow) -> None:
+    """4,000 keys in view: several samples a pixel column, so the lines are decimated.
+
+    The strip's repaints are a few pixels wide and hold few samples; they
+    must still decimate as the whole line does.
+    """
+    curve = long_curve(4000, seed=11, auto_every=5, max_angle=50.0, name="dense")
+    window.load_document(cv.Document(curves=[curve], fps=24.0, format="test"), None)
+    QApplication.processEvents()
+    window.model.flush()
+    for plot in (window.maya_plot, window.houdini_plot):
+        plot.overlay.setVisible(False)
+    window.frame_all()
+    QApplication.processEvents()
+    line = window.strip.line
+    view = line.viewRect()
+    in_view = np.count_nonzero((line._x >= view.left()) & (line._x <= view.right()))
+    assert in_view > 2.5 * window.strip.vb.width(), (
+        "the strip's line must be dense enough to decimate"
+    )
+    stale = _stale_pixels_mid_drag(window, window.maya_plot, 2003)
+    assert stale == {"maya": 0, "houdini": 0, "strip": 0}

@@ -247,11 +247,12 @@ class PixelCurve(_ViewItem):
                 if x.size < 2:
                     return
         offsets = _OFFSETS_2PX if self._width >= 2 else _OFFSETS_1PX
-        if not self._pairs and self._paint_sparse(p, tr, x, y, offsets):
+        decimated = not self._pairs and self._decimated(tr)
+        if not self._pairs and not decimated and self._paint_sparse(p, tr, x, y, offsets):
             return
         px, py = _map(tr, x, y)
-        if not self._pairs:
-            px, py = decimate(px, py)
+        if decimated:
+            px, py = bin_columns(px, py)
         p.save()
         try:
             p.resetTransform()
@@ -287,6 +288,23 @@ class PixelCurve(_ViewItem):
                         p.translate(-dx, -dy)
         finally:
             p.restore()
+
+    def _decimated(self, tr: QTransform) -> bool:
+        """Whether the polyline is drawn decimated (:func:`decimate`'s test, on the whole visible line).
+
+        Decided on every sample in view, never on the part a repaint exposes:
+        a narrow repaint holds few samples and a wide one many, and the two
+        must draw the same pixels.
+        """
+        x = self._x
+        view = self.viewRect()
+        if view is None:
+            n, lo, hi = x.size, float(x[0]), float(x[-1])
+        else:
+            lo, hi = view.left(), view.right()
+            n = int(x.searchsorted(hi, side="right")) - int(x.searchsorted(lo, side="left"))
+        span = (hi - lo) * abs(tr.m11())
+        return _worth_decimating(n, span)
 
     def _paint_segments(self, p: QPainter, tr: QTransform, rect: QRectF | None) -> None:
         """Pairs under a scale-and-shift transform: the exposed segments mapped straight into the line buffer.
@@ -335,23 +353,16 @@ class PixelCurve(_ViewItem):
         y: FloatArray,
         offsets: tuple[tuple[float, float], ...],
     ) -> bool:
-        """Draw a polyline that needs no decimation or gap, mapped straight into its QPolygonF.
+        """Draw a polyline that is not decimated and has no gap, mapped straight into its QPolygonF.
 
         The common case of a partial repaint (a few dozen samples).  Returns
-        False, drawing nothing, when the general path must draw (dense
-        samples, NaN gaps, a sheared transform); the result is the same either way.
+        False, drawing nothing, when the general path must draw (NaN gaps, a
+        sheared transform); the result is the same either way.
         """
         if tr.m12() != 0.0 or tr.m21() != 0.0:
             return False
         sx, sy, ox, oy = tr.m11(), tr.m22(), tr.dx(), tr.dy()
         n = x.size
-        if n >= _DECIMATE_MIN:
-            # decimate()'s test, on the end points as _map() places them.
-            a = min(max(float(x[0]) * sx + ox, -_LIMIT), _LIMIT)
-            b = min(max(float(x[-1]) * sx + ox, -_LIMIT), _LIMIT)
-            span = b - a
-            if not math.isfinite(span) or n > 2.5 * max(span, 1.0):
-                return False
         if math.isnan(float(y.sum())):  # NaN (or infinities both ways): the general path
             return False
         polygon = pg.functions.create_qpolygonf(n)
@@ -406,15 +417,31 @@ def decimate(px: FloatArray, py: FloatArray) -> tuple[FloatArray, FloatArray]:
     A dense polyline (a long curve zoomed out) draws the same envelope with
     far fewer segments; spikes of one sample survive.  ``px`` must be sorted
     (and finite, as :func:`_map` leaves it); a column whose samples are all
-    NaN stays a gap.  It runs on every partial repaint of a zoomed-out curve,
-    so it keeps to few array operations.
+    NaN stays a gap.  A sparse line (under 64 samples, or at most 2.5 a
+    column) is returned as it is.  Painting decides the density on the whole
+    visible line and calls :func:`bin_columns` on the exposed part.
+    """
+    if not _worth_decimating(px.size, float(px[-1] - px[0]) if px.size else 0.0):
+        return px, py
+    return bin_columns(px, py)
+
+
+def _worth_decimating(n: int, span_px: float) -> bool:
+    """Whether ``n`` samples across ``span_px`` device pixels are dense enough to decimate."""
+    return n >= _DECIMATE_MIN and math.isfinite(span_px) and n > 2.5 * max(span_px, 1.0)
+
+
+def bin_columns(px: FloatArray, py: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """:func:`decimate` without its density test: every column becomes its lowest and highest point.
+
+    Columns are whole device pixels, so a slice of a line that starts and
+    ends a few pixels outside a repainted rect draws, inside it, exactly what
+    the whole line draws.
     """
     n = px.size
-    if n < _DECIMATE_MIN:
+    if n == 0:
         return px, py
-    span = px[-1] - px[0]
-    if not np.isfinite(span) or n <= 2.5 * max(span, 1.0):
-        return px, py
+    # It runs on every partial repaint of a zoomed-out curve, so it keeps to few array operations.
     bins = np.floor(px)  # whole numbers (|px| <= 2**24): exact as floats
     first_of_bin = np.empty(n, dtype=bool)
     first_of_bin[0] = True
