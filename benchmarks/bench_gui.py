@@ -10,8 +10,11 @@ edit reaches, the redraws and the painting.  After each move it checks that
 the table row shows the new numbers (outside the timing).
 
 Views: the whole curve in view (2,000 keys, handles of the selected key), and
-zoomed in on ~40 keys (every visible key's handles).  Targets (issue "The
-window"): median <= 8 ms, p95 <= 16 ms.
+zoomed in on ~40 keys (every visible key's handles), each dragged in three
+rounds, alternating.  The summary gives, per view, the median of the rounds'
+medians and the p95 over all their moves, and the machine's speed (one small
+numpy call) before and after.  Targets (issue "The window"): median <= 8 ms,
+p95 <= 16 ms.
 
 Run: ``QT_QPA_PLATFORM=offscreen python benchmarks/bench_gui.py``
 """
@@ -40,6 +43,7 @@ from curveview.gui.window import MainWindow
 
 N_KEYS = 2000
 MOVES = 300
+ROUNDS = 3  # each view is dragged this many times, alternating; the summary takes the median
 
 
 def make_curve(seed: int = 11) -> cv.MayaCurve:
@@ -61,8 +65,8 @@ def send(
     QApplication.sendEvent(widget, event)
 
 
-def run_drag(window: MainWindow, key: int, label: str) -> tuple[float, float]:
-    """Drag key ``key``'s out-handle in a small circle; returns (median, p95) in ms."""
+def run_drag(window: MainWindow, key: int, label: str) -> np.ndarray:
+    """Drag key ``key``'s out-handle in a small circle; returns each move's time in ms."""
     app = QApplication.instance()
     plot = window.maya_plot
     window.model.set_selection({key})
@@ -109,7 +113,7 @@ def run_drag(window: MainWindow, key: int, label: str) -> tuple[float, float]:
         f"  updated, paint queued median {statistics.median(hs):6.2f} ms   p95 {float(np.percentile(hs, 95)):6.2f} ms"
         "   (model, conversion, samples, view data; before Qt paints)"
     )
-    return median, p95
+    return ms
 
 
 def small_call_speed(rounds: int = 2000) -> float:
@@ -151,17 +155,33 @@ def main() -> int:
     app.processEvents()
     window.model.flush()
     key = N_KEYS // 2 + 3  # a fixed-tangent key
-    results = []
-    window.frame_all()
-    app.processEvents()
-    results.append(
-        run_drag(window, key, f"whole curve in view ({N_KEYS} keys, handles of the selected key)")
-    )
-    state = window.model.state()
-    window.frame_range(float(state.frames[key - 20]), float(state.frames[key + 20]))
-    app.processEvents()
-    results.append(run_drag(window, key, "zoomed in on ~40 keys (every visible key's handles)"))
-    ok = all(m <= 8.0 and p <= 16.0 for m, p in results)
+    views = {
+        "whole curve in view": f"({N_KEYS} keys, handles of the selected key)",
+        "zoomed in on ~40 keys": "(every visible key's handles)",
+    }
+    runs: dict[str, list[np.ndarray]] = {view: [] for view in views}
+    for round_ in range(1, ROUNDS + 1):
+        for view, detail in views.items():
+            if view.startswith("whole"):
+                window.frame_all()
+            else:
+                state = window.model.state()
+                window.frame_range(float(state.frames[key - 20]), float(state.frames[key + 20]))
+            app.processEvents()
+            runs[view].append(run_drag(window, key, f"round {round_}: {view} {detail}"))
+    print(f"summary: the median of the {ROUNDS} rounds' medians; p95 and max over all their moves")
+    ok = True
+    for view, times in runs.items():
+        medians = [statistics.median(t) for t in times]
+        median = statistics.median(medians)
+        pooled = np.concatenate(times)
+        p95 = float(np.percentile(pooled, 95))
+        ok = ok and median <= 8.0 and p95 <= 16.0
+        spread = " / ".join(f"{m:.2f}" for m in medians)
+        print(
+            f"  {view:24s} median {median:6.2f} ms ({spread})   p95 {p95:6.2f} ms   max {pooled.max():6.2f} ms"
+        )
+    print(f"machine after: {small_call_speed():.2f} us per small numpy call")
     print("targets (updated and painted) median <= 8 ms, p95 <= 16 ms:", "met" if ok else "NOT met")
     window.close()
     return 0 if ok else 1
