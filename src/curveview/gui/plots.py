@@ -38,7 +38,8 @@ from PySide6.QtGui import QColor, QPen
 from PySide6.QtWidgets import QGraphicsRectItem, QGraphicsSceneMouseEvent, QMenu, QWidget
 
 from curveview.gui import theme
-from curveview.gui.items import Axis, BoundsCache, Markers, PixelCurve, axes
+from curveview.gui.axis import Axis, axes
+from curveview.gui.items import BoundsCache, Markers, PixelCurve
 from curveview.gui.model import EditorModel
 from curveview.gui.sampling import Sampler
 from curveview.gui.state import MAYA, CurveState

@@ -22,7 +22,8 @@ from PySide6.QtGui import QCursor
 from PySide6.QtWidgets import QLabel, QToolTip, QVBoxLayout, QWidget
 
 from curveview.gui import theme
-from curveview.gui.items import BoundsCache, PixelCurve, XRegions, axes
+from curveview.gui.axis import axes
+from curveview.gui.items import BoundsCache, PixelCurve, XRegions
 from curveview.gui.model import EditorModel
 from curveview.gui.sampling import Sampler
 from curveview.gui.state import reconstructed_notes
