@@ -311,6 +311,25 @@ def test_select_click_box_and_table(window: MainWindow) -> None:
     assert window.model.selection == frozenset()
 
 
+def test_selecting_every_key_selects_every_row_but_no_column_header(window: MainWindow) -> None:
+    """The column headers keep a selection of their own, so they never scan a column of 2,000 selected rows.
+
+    Qt's header asks whether each visible column (and its neighbours) is
+    wholly selected by asking the model about every cell in it, from Python;
+    selecting all keys of a 2,000-key curve cost 0.3 s per header repaint.
+    """
+    window.model.set_selection(set(range(window.model.state().n_keys)))
+    QApplication.processEvents()
+    table = window.table
+    rows = {i.row() for i in table.selectionModel().selectedRows()}
+    assert rows == set(range(window.model.state().n_keys))
+    header = table.horizontalHeader()
+    assert header.selectionModel() is not table.selectionModel()
+    assert not header.selectionModel().hasSelection()
+    window.table.selectRow(3)  # and the table still drives the model
+    assert window.model.selection == {3}
+
+
 def test_double_click_inserts_and_delete_deletes(window: MainWindow) -> None:
     """Double-click on the curve inserts a key on it; the Delete key removes the selection."""
     plot = window.maya_plot

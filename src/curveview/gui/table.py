@@ -487,6 +487,11 @@ class KeyTable(QTableView):
         self.verticalHeader().setDefaultSectionSize(22)
         self.verticalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Fixed)
         self.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
+        # Rows are what is selected.  Painting a column header asks the selection whether its
+        # whole column (and its neighbours') is selected, which Qt answers by asking the model
+        # about every cell of the column: with 2,000 keys selected, 0.3 s of Python calls from
+        # Qt per header repaint.  The column headers get a selection of their own, never used.
+        self.horizontalHeader().setSelectionModel(QItemSelectionModel(self.table_model, self))
         self.horizontalHeader().setDefaultSectionSize(104)
         metrics = self.horizontalHeader().fontMetrics()
         widths = {"frame": 64, "value": 76, "in_type": 92, "out_type": 92, "function": 190}
