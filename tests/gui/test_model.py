@@ -393,6 +393,65 @@ def test_curve_list_labels_put_the_attribute_first() -> None:
     assert curve_list_label("", 0) == "(unnamed)  (0 keys)"
 
 
+FILTER_NAMES = [
+    "GBL_RT.translateX",
+    "GBL_RT.translateY",
+    "pCube1.Lcl Translation.X",
+    "obj/geo1/sphere2/tx",
+    "/obj/geo1/sphere2/ty",
+    "rig_3:joint5.rotateX",
+    "rig_3:joint51.rotateZ",
+    "ROOT.rotate[0]",
+    "a+b(c).scale",
+    "ÉLAN.tx",
+    "",
+]
+FILTER_TEXTS = [
+    "",
+    "  rot ",
+    "ROT",
+    "tx",
+    "*.tx",
+    "*tx",
+    "obj/*/tx",
+    "obj*tx",
+    "joint5*",
+    "?x",
+    "[tr]x",
+    "[!t]x",
+    "*",
+    "a+b(c)",
+    "rotate[0]",
+    "[]]",
+    "x[",
+    "élan",
+    "\\",
+]
+
+
+def test_the_curve_filter_matches_as_qt_filters(qapp) -> None:  # type: ignore[no-untyped-def]
+    """matching_curves shows exactly the rows QSortFilterProxyModel shows for the same text."""
+    from PySide6.QtCore import QSortFilterProxyModel, QStringListModel, Qt
+
+    from curveview.gui.docks import matching_curves
+
+    names = QStringListModel(FILTER_NAMES)
+    proxy = QSortFilterProxyModel()
+    proxy.setSourceModel(names)
+    proxy.setFilterCaseSensitivity(Qt.CaseSensitivity.CaseInsensitive)
+    shown_counts = set()
+    for text in FILTER_TEXTS:
+        pattern = text.strip()
+        if any(c in pattern for c in "*?["):
+            proxy.setFilterWildcard(pattern)
+        else:
+            proxy.setFilterFixedString(pattern)
+        expected = [proxy.mapToSource(proxy.index(r, 0)).row() for r in range(proxy.rowCount())]
+        assert matching_curves(FILTER_NAMES, text) == expected, text
+        shown_counts.add(len(expected))
+    assert len(shown_counts) > 4  # the texts tell the names apart
+
+
 def test_table_rows_equal_their_cells(model: EditorModel) -> None:
     """A rendered table row (one ratio call for both sides) shows exactly what each cell shows alone."""
     from curveview.gui.table import FIELDS, cell_text, row_texts

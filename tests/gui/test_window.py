@@ -451,7 +451,7 @@ def test_curve_list_filter(window: MainWindow, corpus: Path) -> None:
     window.curve_dock.filter.setText(word)
     shown = window.curve_dock.names()
     assert 1 <= len(shown) < len(names) and all(word.lower() in n.lower() for n in shown)
-    window.curve_dock.view.setCurrentIndex(window.curve_dock.proxy.index(0, 0))
+    window.curve_dock.view.setCurrentIndex(window.curve_dock.list_model.index(0, 0))
     assert window.model.state().name == shown[0]
 
 
