@@ -141,8 +141,8 @@ def small_call_speed(rounds: int = 2000) -> float:
     return statistics.median(runs)
 
 
-def main() -> int:
-    print(f"machine: {small_call_speed():.2f} us per small numpy call")
+def open_window() -> MainWindow:
+    """The window at 1600 x 1000, shown offscreen, with every mouse move delivered."""
     pg.setConfigOptions(mouseRateLimit=0)
     app = application()
     window = MainWindow()
@@ -150,6 +150,13 @@ def main() -> int:
     window.resize(1600, 1000)
     window.show()
     app.processEvents()
+    return window
+
+
+def main() -> int:
+    print(f"machine: {small_call_speed():.2f} us per small numpy call")
+    window = open_window()
+    app = QApplication.instance()
     curve = make_curve()
     window.load_document(cv.Document(curves=[curve], fps=24.0, format="bench"), None)
     app.processEvents()

@@ -25,18 +25,16 @@ import time
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 import numpy as np
-import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QWheelEvent
 from PySide6.QtWidgets import QApplication
 
 import curveview as cv
 from curveview.demo import long_curve
-from curveview.gui.app import application
 from curveview.gui.window import MainWindow
 
 sys.path.insert(0, os.path.dirname(__file__))
-from bench_gui import send, small_call_speed
+from bench_gui import open_window, send, small_call_speed
 
 ROUNDS = 2
 WHEEL_STEPS = 60
@@ -124,13 +122,7 @@ def measure(window: MainWindow, n_keys: int) -> None:
 
 def main() -> int:
     print(f"machine: {small_call_speed():.2f} us per small numpy call")
-    pg.setConfigOptions(mouseRateLimit=0)
-    app = application()
-    window = MainWindow()
-    window.ask_unsaved = lambda: "discard"
-    window.resize(1600, 1000)
-    window.show()
-    app.processEvents()
+    window = open_window()
     for n_keys in (300, 2000):
         measure(window, n_keys)
     print(f"machine after: {small_call_speed():.2f} us per small numpy call")

@@ -57,15 +57,19 @@ def test_sparse_polylines_are_kept() -> None:
     assert x is px and y is py
 
 
-def _paint_markers(markers: Markers, exposed: tuple[float, float, float, float] | None) -> bytes:
-    """Paint into an image through a view transform, as QGraphicsView does for an exposed rect (or all)."""
+def _paint_item(
+    item: object,
+    exposed: tuple[float, float, float, float] | None,
+    shift: tuple[float, float] = (20.0, 180.0),
+) -> bytes:
+    """Paint an item into an image through a view transform, as QGraphicsView does for an exposed rect (or all)."""
     from PySide6.QtCore import QRectF
     from PySide6.QtGui import QImage, QPainter, QTransform
     from PySide6.QtWidgets import QStyleOptionGraphicsItem
 
     image = QImage(320, 200, QImage.Format.Format_ARGB32_Premultiplied)
     image.fill(0)
-    view = QTransform(4.0, 0.0, 0.0, -3.0, 20.0, 180.0)  # frames -> pixels, value up
+    view = QTransform(4.0, 0.0, 0.0, -3.0, *shift)  # frames -> pixels, value up
     painter = QPainter(image)
     option = QStyleOptionGraphicsItem()
     if exposed is not None:
@@ -73,9 +77,13 @@ def _paint_markers(markers: Markers, exposed: tuple[float, float, float, float] 
         painter.setClipRect(device)
         option.exposedRect = view.inverted()[0].mapRect(device)
     painter.setTransform(view)
-    markers.paint(painter, option, None)
+    item.paint(painter, option, None)  # type: ignore[attr-defined]
     painter.end()
     return bytes(image.constBits())
+
+
+def _paint_markers(markers: Markers, exposed: tuple[float, float, float, float] | None) -> bytes:
+    return _paint_item(markers, exposed)
 
 
 def _clipped(image_bytes: bytes, exposed: tuple[float, float, float, float]) -> bytes:
@@ -117,24 +125,7 @@ def test_markers_in_time_order_pick_what_a_full_paint_draws(qapp) -> None:  # ty
 
 
 def _paint_curve(curve: PixelCurve, exposed: tuple[float, float, float, float] | None) -> bytes:
-    """Paint a line into an image through a view transform, for an exposed rect (or all)."""
-    from PySide6.QtCore import QRectF
-    from PySide6.QtGui import QImage, QPainter, QTransform
-    from PySide6.QtWidgets import QStyleOptionGraphicsItem
-
-    image = QImage(320, 200, QImage.Format.Format_ARGB32_Premultiplied)
-    image.fill(0)
-    view = QTransform(4.0, 0.0, 0.0, -3.0, 10.0, 190.0)  # frames -> pixels, value up
-    painter = QPainter(image)
-    option = QStyleOptionGraphicsItem()
-    if exposed is not None:
-        device = QRectF(*exposed)
-        painter.setClipRect(device)
-        option.exposedRect = view.inverted()[0].mapRect(device)
-    painter.setTransform(view)
-    curve.paint(painter, option, None)
-    painter.end()
-    return bytes(image.constBits())
+    return _paint_item(curve, exposed, shift=(10.0, 190.0))
 
 
 def _evenly_dense(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:

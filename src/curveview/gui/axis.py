@@ -13,8 +13,9 @@ every label's text through the painter; for the window's axes that was about
 half of a wheel-zoom step.  :meth:`Axis.generateDrawSpecs` follows the same
 steps and gives the same specs (``tests/gui/test_axis.py`` compares them, and
 the pixels), with plain ``QPointF`` ends and each label's size measured once
-per font.  Axes it does not cover (log scale, fixed ticks, top or right
-orientation) go through pyqtgraph's own code.
+per font.  Axes it does not cover (log scale, fixed ticks, an axis line
+stopped at the ticks, top or right orientation) go through pyqtgraph's own
+code.
 """
 
 # Qt and pyqtgraph names (generateDrawSpecs, tickValues...) are camelCase.
@@ -160,6 +161,7 @@ class Axis(pg.AxisItem):
             self.orientation not in ("left", "bottom")
             or self._tickLevels is not None
             or self.logMode
+            or True in self.style["stopAxisAtTick"]
         ):
             return super().generateDrawSpecs(p)
         if self.style["tickFont"] is not None:
@@ -222,18 +224,6 @@ class Axis(pg.AxisItem):
                 else:
                     tick_specs.append((pen, QPointF(tick_start, x), QPointF(end, x)))
 
-        if self.style["stopAxisAtTick"][0] is True:
-            first = min(map(min, positions))  # type: ignore[type-var]
-            if axis == 0:
-                span[0].setY(max(span[0].y(), first))
-            else:
-                span[0].setX(max(span[0].x(), first))
-        if self.style["stopAxisAtTick"][1] is True:
-            last = max(map(max, positions))  # type: ignore[type-var]
-            if axis == 0:
-                span[1].setY(min(span[1].y(), last))
-            else:
-                span[1].setX(min(span[1].x(), last))
         axis_spec = (self.pen(), span[0], span[1])
         text_specs: list[tuple[QRectF, Any, str]] = []
         if not self.style["showValues"]:
