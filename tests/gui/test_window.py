@@ -472,6 +472,39 @@ def test_broken_file_keeps_the_document(window: MainWindow, tmp_path: Path) -> N
     assert "no such file" in window.last_error
 
 
+def test_reading_and_writing_show_a_wait_cursor(
+    window: MainWindow, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A big file takes seconds: while it is read or written the cursor waits and the status bar says so."""
+    from curveview import formats
+    from curveview.gui import window as window_module
+
+    seen: list[tuple[object, str]] = []
+
+    def watched(function):  # type: ignore[no-untyped-def]
+        def call(*args, **kwargs):  # type: ignore[no-untyped-def]
+            cursor = QApplication.overrideCursor()
+            seen.append((cursor.shape() if cursor else None, window.statusBar().currentMessage()))
+            return function(*args, **kwargs)
+
+        return call
+
+    monkeypatch.setattr(window_module.formats, "load", watched(formats.load))
+    monkeypatch.setattr(window_module.formats, "save", watched(formats.save))
+    path = tmp_path / "curves.anim"
+    assert window.save_to(path), window.last_error
+    window.ask_unsaved = lambda: "discard"
+    assert window.open_path(path), window.last_error
+    assert not window.open_path(tmp_path / "missing.anim")
+    wait = Qt.CursorShape.WaitCursor
+    assert seen == [
+        (wait, "Saving curves.anim…"),
+        (wait, "Opening curves.anim…"),
+        (wait, "Opening missing.anim…"),
+    ]
+    assert QApplication.overrideCursor() is None  # restored after success and failure
+
+
 def test_close_asks_first(window: MainWindow) -> None:
     """Closing with unsaved changes asks; Cancel keeps the window, Discard closes."""
     window.model.set_number(0, "value", "2")

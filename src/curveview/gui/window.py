@@ -14,7 +14,8 @@ the non-weighted conversion rule.  Everything renders the
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +29,7 @@ from PySide6.QtGui import (
     QKeySequence,
 )
 from PySide6.QtWidgets import (
+    QApplication,
     QCheckBox,
     QComboBox,
     QDockWidget,
@@ -386,7 +388,8 @@ class MainWindow(QMainWindow):
             return False
         file = Path(path)
         try:
-            document = formats.load(file)
+            with self._busy(f"Opening {file.name}…"):
+                document = formats.load(file)
         except FormatError as error:
             self.show_error("Cannot open file", str(error))
             return False
@@ -402,6 +405,18 @@ class MainWindow(QMainWindow):
             + (f", {len(document.warnings)} warning(s)" if document.warnings else "")
         )
         return True
+
+    @contextmanager
+    def _busy(self, message: str) -> Iterator[None]:
+        """A wait cursor and a status message while a file is read or written (a big one takes seconds)."""
+        self.statusBar().showMessage(message)
+        QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
+        self.statusBar().repaint()  # shown now: the event loop does not run until the file is done
+        try:
+            yield
+        finally:
+            QApplication.restoreOverrideCursor()
+            self.statusBar().clearMessage()
 
     def save(self) -> bool:
         """File > Save: to the current file if its format can be written, else Save As."""
@@ -459,10 +474,13 @@ class MainWindow(QMainWindow):
                 raise FormatError(
                     file, f"{spec.description} cannot be written; write .anim, .chn, .cmd or .json"
                 )
-            document = (
-                self.model.converted_document(package) if package else self.model.current_document()
-            )
-            formats.save(document, file)
+            with self._busy(f"Saving {file.name}…"):
+                document = (
+                    self.model.converted_document(package)
+                    if package
+                    else self.model.current_document()
+                )
+                formats.save(document, file)
         except FormatError as error:
             self.show_error("Cannot save", str(error))
             return False
