@@ -455,6 +455,18 @@ def test_curve_list_filter(window: MainWindow, corpus: Path) -> None:
     assert window.model.state().name == shown[0]
 
 
+def test_the_curve_list_follows_the_key_count(window: MainWindow) -> None:
+    """Inserting a key repaints the curve's row in the list with its new key count."""
+    dock = window.curve_dock
+    row = dock.list_model.row_of(window.model.current)
+    assert row.data() == "weighted  —  demo  (8 keys)"
+    changed: list[int] = []
+    dock.list_model.dataChanged.connect(lambda top, bottom, *roles: changed.append(top.row()))
+    window.model.insert_key(7.0)
+    assert changed == [row.row()]
+    assert row.data() == "weighted  —  demo  (9 keys)"
+
+
 def test_broken_file_keeps_the_document(window: MainWindow, tmp_path: Path) -> None:
     """A broken file shows an error naming the place, and the current document stays."""
     bad = tmp_path / "broken.anim"

@@ -218,8 +218,11 @@ class CurveListDock(QDockWidget):
             self.view.setCurrentIndex(row)
 
     def names(self) -> list[str]:
-        """Names of the curves the list shows (after the filter)."""
-        return [self.model.sources[i].name for i in self.list_model.shown]
+        """Names of the curves the list shows (after the filter), read back through the list's model."""
+        return [
+            self.list_model.index(r, 0).data(Qt.ItemDataRole.UserRole)
+            for r in range(self.list_model.rowCount())
+        ]
 
 
 _REPORT_COLUMNS = ("Segment", "Frames", "Maya", "Houdini", "Max |Δ|", "At frame", "Reasons")
