@@ -340,6 +340,35 @@ def test_houdini_document_edits(qapp) -> None:  # type: ignore[no-untyped-def]
     assert m.state().houdini.keys[1].value == 2.5
 
 
+def test_a_vertical_maya_tangent_on_a_houdini_channel(qapp) -> None:  # type: ignore[no-untyped-def]
+    """A Maya handle dragged (or an angle typed) to ±90° on a Houdini channel: converted as bridge.to_houdini does.
+
+    Houdini has no infinite slope; the conversion uses ±(90 - 1e-9)°, as for
+    a vertical Maya tangent converted whole (bridge.VERTICAL_LIMIT_DEGREES).
+    """
+    from curveview.bridge import VERTICAL_LIMIT_DEGREES
+
+    keys = [
+        HoudiniKey(1, 0.0, 0.0, 12.0, 0.2, 0.2),
+        HoudiniKey(13, 5.0, -6.0, 0.0, 0.3, None),
+        HoudiniKey(25, 1.0),
+    ]
+    m = EditorModel()
+    m.set_document(Document(curves=[HoudiniChannel(keys, name="h")], fps=24.0))
+    assert m.set_handle(MAYA, 0, "out", 0.0, 2.0)  # straight up: tx = 0
+    key = m.state().houdini.keys[0]
+    slope, accel = cv.maya_to_houdini(VERTICAL_LIMIT_DEGREES, 2.0, 24.0)
+    assert math.isfinite(key.out_slope) and key.out_slope == pytest.approx(slope, rel=1e-12)
+    assert key.out_accel == pytest.approx(accel, rel=1e-12)
+    assert m.set_handle(MAYA, 1, "in", 1.0, 3.0)  # an in-handle dragged past the key: vertical too
+    assert m.state().houdini.keys[1].in_slope < -1e9
+    m.set_number(2, "maya_in_angle", "-90")
+    assert m.state().houdini.keys[2].in_slope == pytest.approx(
+        cv.maya_to_houdini(-VERTICAL_LIMIT_DEGREES, m.state().maya_in_weight[2], 24.0)[0], rel=1e-9
+    )
+    assert m.state().maya_in_angle[2] == pytest.approx(-90.0, abs=1e-6)
+
+
 def test_undo_switches_to_the_edited_curve(model: EditorModel) -> None:
     """Undoing an edit of another curve shows that curve."""
     model.set_number(0, "value", "1.5")

@@ -237,6 +237,34 @@ def test_drag_houdini_out_handle(window: MainWindow) -> None:
     ) == before
 
 
+def test_a_maya_handle_dragged_past_vertical_on_a_houdini_channel(window: MainWindow) -> None:
+    """Real mouse events: an out-handle pulled up and back past its key becomes vertical, not an error.
+
+    Houdini has no infinite slope: the Maya angle is converted at ±(90 - 1e-9)°.
+    """
+    from curveview.houdini import HoudiniChannel, HoudiniKey
+
+    keys = [HoudiniKey(1, 0.0, 0.0, 12.0, 0.2, 0.2), HoudiniKey(25, 5.0), HoudiniKey(49, 1.0)]
+    window.load_document(
+        cv.Document(curves=[HoudiniChannel(keys, name="h")], fps=24.0, format="test"), None
+    )
+    QApplication.processEvents()
+    window.model.set_selection({0})
+    QApplication.processEvents()
+    plot = window.maya_plot
+    handle = plot.handle_scene_pos(0, "out")
+    key = plot.key_scene_pos(0)
+    assert handle is not None and key is not None
+    start = plot.mapFromScene(handle)
+    end = plot.mapFromScene(key) + QPoint(-20, -60)  # behind the key in time, above it
+    drag(plot, start, end)
+    state = window.model.state()
+    assert window.errors == []
+    assert state.kind == "houdini"
+    assert math.isfinite(state.h_out_slope[0]) and state.h_out_slope[0] > 1e9
+    assert state.maya_out_angle[0] == pytest.approx(90.0, abs=1e-6)
+
+
 def test_drag_key_snaps_and_shift_keeps_one_axis(window: MainWindow) -> None:
     """Dragging a key moves it in frames (snapped) and value; with Shift only along one axis."""
     plot = window.maya_plot

@@ -963,12 +963,19 @@ def source_key_with_maya_tangent(
     angle: float | None = None,
     weight: float | None = None,
 ) -> Any:
-    """The source key ``index`` after setting a Maya angle and/or weight on one side."""
+    """The source key ``index`` after setting a Maya angle and/or weight on one side.
+
+    On a Houdini channel a vertical angle (±90°, a handle dragged straight up
+    or past its key) is converted at ±(90 - 1e-9)°, as ``bridge.to_houdini``
+    converts a vertical Maya tangent: Houdini has no infinite slope.
+    """
     if state.kind == MAYA:
         return maya_key_with_tangent(state, index, side, angle, weight)
     angle_value = (
         float(getattr(state, f"maya_{side}_angle")[index]) if angle is None else float(angle)
     )
+    limit = bridge.VERTICAL_LIMIT_DEGREES
+    angle_value = min(max(angle_value, -limit), limit)
     weight_value = (
         float(getattr(state, f"maya_{side}_weight")[index]) if weight is None else float(weight)
     )
