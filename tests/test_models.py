@@ -181,6 +181,30 @@ def test_resolved_tangents_report_angle_and_weight() -> None:
     assert tan.out_y[0] == pytest.approx(3 * 2.0 * math.sin(math.radians(30)))
 
 
+@pytest.mark.parametrize("weight", [0.0, -0.0])
+def test_a_zero_weight_keeps_its_angle(weight: float) -> None:
+    """A fixed tangent of weight 0 has no direction to resolve: it reports the angle it was given.
+
+    The handle sits on the key, so evaluation does not depend on the angle;
+    its vector (0, 0) used to report 0° (and -180°, outside Maya's range, for
+    a weight of -0.0), and an edit keeping the angle then failed.
+    """
+    keys = [
+        cv.MayaKey(0, 0.0, "fixed", "fixed", 30.0, 2.0, 26.5, weight),
+        cv.MayaKey(12, 1.0, "fixed", "fixed", -40.0, weight, 10.0, 1.0),
+    ]
+    curve = cv.MayaCurve(keys, fps=24, weighted=True)
+    tan = curve.tangents
+    assert tan.out_angle[0] == 26.5 and tan.in_angle[1] == -40.0
+    assert tan.out_weight[0] == 0.0 and tan.in_weight[1] == 0.0
+    assert tan.out_x[0] == 0.0 and tan.out_y[0] == 0.0
+    assert tan.in_angle[0] == pytest.approx(30.0) and tan.out_angle[1] == pytest.approx(10.0)
+    # Both handles on their keys: a straight line in value over a cubic in time.
+    frames = np.linspace(0.0, 12.0, 7)
+    values = curve.evaluate(frames)
+    assert values[0] == 0.0 and values[-1] == 1.0 and np.all(np.diff(values) >= 0.0)
+
+
 def test_expression_on_the_last_key_is_a_gap_from_there() -> None:
     channel = cv.HoudiniChannel(
         [cv.HoudiniKey(1, 0.0, function="linear()"), cv.HoudiniKey(11, 5.0, function="$FEND+1")],

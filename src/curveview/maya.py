@@ -862,6 +862,9 @@ def _resolve_tangents(curve: MayaCurve) -> MayaTangents:
     angle = np.degrees(np.arctan2(y, fps * x))
     if curve.weighted:
         weight = np.hypot(fps * x, y) / 3.0
+        # A zero-length handle (weight 0) has no direction: report the angle it was given
+        # (arctan2 of (0, 0) is 0°, and -180° for a weight of -0.0).
+        angle = np.where(has_angle & (weight == 0.0), angles, angle)
     else:
         with np.errstate(divide="ignore", invalid="ignore"):
             cos = np.cos(np.radians(angle))
