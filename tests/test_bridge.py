@@ -63,6 +63,33 @@ def test_animx_thirds_shortcut_is_explained() -> None:
     assert {r.code for r in report.reasons} == {"animx_thirds_shortcut"}
 
 
+def test_a_very_long_span_is_compared_on_a_bounded_grid() -> None:
+    """A span of a billion frames (a key typed far away) is sampled at most MAX_SPAN_SAMPLES times.
+
+    Sixteen samples a frame would be 1.6e10 samples (120 GB); a span is one
+    cubic, so a bounded grid still finds its largest difference.
+    """
+    from curveview.bridge import MAX_SPAN_SAMPLES
+
+    curve = cv.MayaCurve(
+        [
+            cv.MayaKey(1, 0.0, "fixed", "fixed", 0.0, 1.0, 10.0, 3.0),
+            cv.MayaKey(13, 2.0),
+            cv.MayaKey(1e9, 5.0, "fixed", "fixed", -5.0, 1e7, 0.0, 1.0),
+        ],
+        fps=24,
+        weighted=True,
+        post_infinity="linear",
+    )
+    frames = cv.comparison_frames(curve)
+    assert frames.size <= 12 * 16 + MAX_SPAN_SAMPLES + 1
+    assert frames[0] == 1 and frames[-1] == 1e9 and 13.0 in frames
+    assert np.all(np.diff(frames) > 0)
+    assert np.count_nonzero(frames < 13.0) == 12 * 16  # the short span keeps 16 samples a frame
+    report = cv.compare(curve, cv.to_houdini(curve))
+    assert report.max_abs_error < 1e-6 * 5.0  # converts exactly (to the solve's precision)
+
+
 def keyed_range(curve: cv.MayaCurve) -> np.ndarray:
     return cv.comparison_frames(curve)
 

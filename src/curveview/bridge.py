@@ -453,8 +453,16 @@ def _json_number(x: float) -> float | None:
     return None if not math.isfinite(x) else x
 
 
+#: At most this many comparison samples per span (16 a frame up to 256 frames): a span is one cubic,
+#: and a key typed a billion frames away must not ask for 1.6e10 samples.
+MAX_SPAN_SAMPLES = 4096
+
+
 def comparison_frames(curve: MayaCurve | HoudiniChannel, samples_per_frame: int = 16) -> FloatArray:
-    """The comparison grid over the keyed range: every key, and ``samples_per_frame`` per frame between keys."""
+    """The comparison grid over the keyed range: every key, and ``samples_per_frame`` per frame between keys.
+
+    A span gets at most :data:`MAX_SPAN_SAMPLES` samples, evenly spread.
+    """
     frames = curve.frames
     if len(frames) == 0:
         return np.zeros(0)
@@ -465,7 +473,7 @@ def comparison_frames(curve: MayaCurve | HoudiniChannel, samples_per_frame: int 
 
 def _span_grid(frames: FloatArray, samples_per_frame: int) -> FloatArray:
     lengths = np.diff(frames)
-    counts = np.maximum(np.ceil(lengths * samples_per_frame).astype(np.int64), 1)
+    counts = np.clip(np.ceil(lengths * samples_per_frame), 1, MAX_SPAN_SAMPLES).astype(np.int64)
     span = np.repeat(np.arange(len(lengths)), counts)
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     local = np.arange(span.size) - np.repeat(starts, counts)
