@@ -369,6 +369,33 @@ def test_a_vertical_maya_tangent_on_a_houdini_channel(qapp) -> None:  # type: ig
     assert m.state().maya_in_angle[2] == pytest.approx(-90.0, abs=1e-6)
 
 
+@pytest.mark.parametrize(
+    ("field", "text"),
+    [
+        ("h_in_slope", "1e308"),  # a Maya weight of inf (a handle too long to be a number)
+        ("h_out_slope", "-1e308"),
+        ("h_in_accel", "1e308"),
+        ("in_ratio", "1e308"),
+    ],
+)
+def test_numbers_too_large_for_a_key_are_refused_with_a_message(
+    model: EditorModel, field: str, text: str
+) -> None:
+    """A typed number that makes the other package's key invalid is refused (EditError), nothing changes."""
+    state = model.state()
+    with pytest.raises(EditError, match=r"(?i)houdini|ratio"):
+        model.set_number(2, field, text)
+    assert model.state() is state
+
+
+def test_a_typed_minus_zero_is_zero(model: EditorModel) -> None:
+    """'-0' typed as a weight is 0 (a negative zero would be written to files as -0)."""
+    model.set_number(1, "maya_out_weight", "-0")
+    key = model.state().maya.keys[1]
+    assert key.out_weight == 0.0 and math.copysign(1.0, key.out_weight) == 1.0
+    assert model.state().maya_out_angle[1] == pytest.approx(20.0)  # the angle is kept
+
+
 def test_undo_switches_to_the_edited_curve(model: EditorModel) -> None:
     """Undoing an edit of another curve shows that curve."""
     model.set_number(0, "value", "1.5")

@@ -93,7 +93,7 @@ def parse_number(text: Any, what: str) -> float:
             raise EditError(f"{what}: {raw!r} is not a number") from None
     if not math.isfinite(value):
         raise EditError(f"{what}: {text!r} is not a finite number")
-    return value
+    return value + 0.0  # -0 typed is 0 (a negative zero would be written to files as -0)
 
 
 class EditorModel(QObject):
@@ -419,6 +419,16 @@ class EditorModel(QObject):
             raise EditError(f"{field} cannot be typed")
         label = field.replace("maya_", "Maya ").replace("h_", "Houdini ").replace("_", " ")
         value = parse_number(text, label)
+        try:
+            new = self._typed_key(state, row, field, label, value)
+        except ValueError as error:  # the number is fine, the key it makes is not (an overflow)
+            raise EditError(f"{label}: {value:g} refused: {error}") from None
+        if not self.edit_keys({row: new}, f"Set {label} of key {row}"):
+            raise EditError(f"{label}: {value:g} refused")
+
+    def _typed_key(self, state: CurveState, row: int, field: str, label: str, value: float) -> Any:
+        """The source key ``row`` with ``field`` set to ``value`` (see :meth:`set_number`)."""
+        n = state.n_keys
         key = state.source_keys[row]
         if field == "frame":
             lo = state.frames[row - 1] if row > 0 else -math.inf
@@ -476,8 +486,7 @@ class EditorModel(QObject):
                 )
             accel = float(accel_from_ratio(value, seglen))
             new = source_key_with_houdini_tangent(state, row, side, accel=accel)
-        if not self.edit_keys({row: new}, f"Set {label} of key {row}"):
-            raise EditError(f"{label}: {value:g} refused")
+        return new
 
     def _set_text(self, state: CurveState, row: int, field: str, text: str) -> None:
         name = text.split(" ")[0].removesuffix("()")
