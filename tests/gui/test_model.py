@@ -316,8 +316,8 @@ def test_non_weighted_rule(model: EditorModel) -> None:
     assert model.state().report.max_abs_error < 1e-9
 
 
-def test_houdini_document_edits(qapp) -> None:  # type: ignore[no-untyped-def]
-    """On a Houdini document the channel is the source; Maya numbers typed are converted to it."""
+def _houdini_model() -> EditorModel:
+    """A model on a three-key Houdini channel (the source is the channel)."""
     keys = [
         HoudiniKey(1, 0.0, 0.0, 12.0, 0.2, 0.2),
         HoudiniKey(13, 5.0, -6.0, 0.0, 0.3, None),
@@ -325,6 +325,12 @@ def test_houdini_document_edits(qapp) -> None:  # type: ignore[no-untyped-def]
     ]
     m = EditorModel()
     m.set_document(Document(curves=[HoudiniChannel(keys, name="h")], fps=24.0))
+    return m
+
+
+def test_houdini_document_edits(qapp) -> None:  # type: ignore[no-untyped-def]
+    """On a Houdini document the channel is the source; Maya numbers typed are converted to it."""
+    m = _houdini_model()
     m.set_number(0, "maya_out_angle", "30")
     state = m.state()
     assert state.kind == HOUDINI
@@ -348,13 +354,7 @@ def test_a_vertical_maya_tangent_on_a_houdini_channel(qapp) -> None:  # type: ig
     """
     from curveview.bridge import VERTICAL_LIMIT_DEGREES
 
-    keys = [
-        HoudiniKey(1, 0.0, 0.0, 12.0, 0.2, 0.2),
-        HoudiniKey(13, 5.0, -6.0, 0.0, 0.3, None),
-        HoudiniKey(25, 1.0),
-    ]
-    m = EditorModel()
-    m.set_document(Document(curves=[HoudiniChannel(keys, name="h")], fps=24.0))
+    m = _houdini_model()
     assert m.set_handle(MAYA, 0, "out", 0.0, 2.0)  # straight up: tx = 0
     key = m.state().houdini.keys[0]
     slope, accel = cv.maya_to_houdini(VERTICAL_LIMIT_DEGREES, 2.0, 24.0)
@@ -418,13 +418,7 @@ def test_edit_keys_refuses_bad_keys(model: EditorModel) -> None:
 
 def test_houdini_document_handles(qapp) -> None:  # type: ignore[no-untyped-def]
     """On a Houdini channel, a Houdini handle sets slope and accel; a Maya one goes through maya_to_houdini."""
-    keys = [
-        HoudiniKey(1, 0.0, 0.0, 12.0, 0.2, 0.2),
-        HoudiniKey(13, 5.0, -6.0, 0.0, 0.3, None),
-        HoudiniKey(25, 1.0),
-    ]
-    m = EditorModel()
-    m.set_document(Document(curves=[HoudiniChannel(keys, name="h")], fps=24.0))
+    m = _houdini_model()
     assert m.set_handle(HOUDINI, 0, "out", 4.8, 2.0)  # 4.8 frames = 0.2 s
     key = m.state().houdini.keys[0]
     assert key.out_slope == pytest.approx(2.0 / 0.2, rel=1e-12)
