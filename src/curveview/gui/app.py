@@ -10,6 +10,7 @@ from pathlib import Path
 from PySide6.QtWidgets import QApplication
 
 from curveview.gui import theme
+from curveview.gui.settings import Settings
 from curveview.gui.window import MainWindow
 
 #: Size of screenshots, in pixels.
@@ -37,6 +38,8 @@ def run(path: str | None = None, screenshot: str | None = None) -> int:
     screenshot
         If given, render the window, save it as a PNG there and return
         without entering the event loop (works with ``QT_QPA_PLATFORM=offscreen``).
+        A screenshot uses the default settings; otherwise the window uses
+        and updates the user's (:meth:`Settings.for_user`).
 
     Returns
     -------
@@ -44,7 +47,8 @@ def run(path: str | None = None, screenshot: str | None = None) -> int:
         The exit status: 0, or 2 when the file cannot be opened in screenshot mode.
     """
     app = application()
-    window = MainWindow()
+    # A screenshot shows the defaults, whatever this user's window remembers.
+    window = MainWindow(settings=None if screenshot is not None else Settings.for_user())
     if screenshot is not None:
         window.show_error = lambda title, message: print(f"curveview: {message}", file=sys.stderr)
     if path is not None and not window.open_path(path) and screenshot is not None:

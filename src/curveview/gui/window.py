@@ -14,6 +14,7 @@ the non-weighted conversion rule.  Everything renders the
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -52,6 +53,7 @@ from curveview.gui.docks import CurveListDock, ReportDock
 from curveview.gui.model import EditorModel
 from curveview.gui.plots import CurvePlot, PlotOptions
 from curveview.gui.sampling import Sampler
+from curveview.gui.settings import Settings
 from curveview.gui.state import HOUDINI, MAYA, source_kind
 from curveview.gui.strip import DifferenceStrip
 from curveview.gui.table import KeyTable
@@ -89,12 +91,14 @@ class MainWindow(QMainWindow):
         opens a non-blocking message box and keeps the text in :attr:`last_error`.
     """
 
-    def __init__(self, parent: QWidget | None = None) -> None:
+    def __init__(self, parent: QWidget | None = None, settings: Settings | None = None) -> None:
         super().__init__(parent)
         theme.configure_pyqtgraph()
+        self.settings = settings if settings is not None else Settings()
         self.model = EditorModel(self)
         self.sampler = Sampler()
         self.options = PlotOptions()
+        self.settings.load_options(self.options)
         self.path: Path | None = None
         self.last_error = ""
         self.error_box: QMessageBox | None = None
@@ -169,7 +173,11 @@ class MainWindow(QMainWindow):
             plot.installEventFilter(self)
         self.setAcceptDrops(True)
         self.resize(1600, 1000)
+        self._default_layout = self.saveState()
+        self.settings.restore_window(self)
         self.load_document(demo_document(), None)
+        for problem in self.settings.problems:
+            self.messages.appendPlainText(f"warning: {problem}")
 
     # -- building --------------------------------------------------------------------------
 
@@ -191,6 +199,9 @@ class MainWindow(QMainWindow):
             triggered=self.export_png_dialog,
         )
         self.act_demo = QAction("Open the &demo", self, triggered=self.open_demo)
+        self.act_clear_recent = QAction(
+            "&Clear recent files", self, triggered=self.settings.clear_recent
+        )
         self.act_quit = QAction(
             "&Quit", self, shortcut=QKeySequence.StandardKey.Quit, triggered=self.close
         )
@@ -280,14 +291,17 @@ class MainWindow(QMainWindow):
         self.axis_combo = QComboBox()
         self.axis_combo.addItem("Houdini axis: seconds", "seconds")
         self.axis_combo.addItem("Houdini axis: frames", "frames")
+        self.axis_combo.setCurrentIndex(self.axis_combo.findData(self.options.houdini_axis))
         self.axis_combo.activated.connect(self._axis_chosen)
         bar.addWidget(self.axis_combo)
 
     def _build_menus(self) -> None:
         mb = self.menuBar()
         file_menu = mb.addMenu("&File")
+        file_menu.addAction(self.act_open)
+        self.recent_menu = file_menu.addMenu("Open &Recent")
+        self.recent_menu.aboutToShow.connect(self._fill_recent_menu)
         for act in (
-            self.act_open,
             self.act_demo,
             None,
             self.act_save,
@@ -332,6 +346,12 @@ class MainWindow(QMainWindow):
             act = QAction(label, self, checkable=True, checked=bool(getattr(self.options, attr)))
             act.toggled.connect(lambda on, a=attr: self._set_option(a, on))
             view.addAction(act)
+        view.addSeparator()
+        panels = view.addMenu("&Panels")
+        for dock in (self.curve_dock, self.keys_dock, self.report_dock, self.messages_dock):
+            panels.addAction(dock.toggleViewAction())
+        panels.addSeparator()
+        panels.addAction(QAction("&Reset layout", self, triggered=self.reset_layout))
         self.view_menu = view
         help_menu = mb.addMenu("&Help")
         help_menu.addAction(QAction("&Keys and mouse", self, triggered=self._show_help))
@@ -370,11 +390,42 @@ class MainWindow(QMainWindow):
         path, _ = QFileDialog.getOpenFileName(
             self,
             "Open animation curves",
-            str(self.path.parent if self.path else ""),
+            str(self.path.parent) if self.path else self.settings.last_folder,
             ";;".join(filters),
         )
         if path:
             self.open_path(path)
+
+    def _fill_recent_menu(self) -> None:
+        """File > Open Recent: the recent files, newest first (missing ones greyed)."""
+        menu = self.recent_menu
+        menu.clear()
+        files = self.settings.recent_files()
+        if not files:
+            menu.addAction("(no recent files)").setEnabled(False)
+        for number, file in enumerate(files, start=1):
+            path = Path(file)
+            label = f"{path.name}  —  {path.parent}".replace("&", "&&")  # "&" marks a mnemonic
+            if not path.exists():
+                label += "  (missing)"
+            act = menu.addAction(f"&{number}  {label}" if number < 10 else f"{number}  {label}")
+            act.setData(file)
+            act.setStatusTip(file)
+            act.triggered.connect(lambda _=False, f=file: self.open_recent(f))
+        menu.addSeparator()
+        menu.addAction(self.act_clear_recent)
+        self.act_clear_recent.setEnabled(bool(files))
+
+    def open_recent(self, path: str | Path) -> bool:
+        """Open a file from File > Open Recent; a file that is gone is dropped from the list, with a message."""
+        if not Path(path).exists():
+            self.settings.remove_recent(path)
+            self.show_error(
+                "Cannot open file",
+                f"{path}: the file no longer exists; removed from the recent files",
+            )
+            return False
+        return self.open_path(path)
 
     def open_path(self, path: str | Path) -> bool:
         """Open a file (File > Open and drops use this).  On failure an error is shown and nothing changes.
@@ -400,6 +451,8 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot open file", f"{file}: no animation curves found")
             return False
         self.load_document(document, file)
+        self.settings.add_recent(file)
+        self.settings.last_folder = file.parent
         self.status(
             f"Opened {file.name}: {len(document.curves)} curve(s)"
             + (f", {len(document.warnings)} warning(s)" if document.warnings else "")
@@ -432,16 +485,24 @@ class MainWindow(QMainWindow):
     def save_as(self) -> bool:
         """File > Save As."""
         path, _ = QFileDialog.getSaveFileName(
-            self, "Save curves", str(self.path or "curves.json"), self._write_filters()
+            self,
+            "Save curves",
+            self._dialog_path(self.path.name if self.path else "curves.json"),
+            self._write_filters(),
         )
         return bool(path) and self.save_to(path)
 
     def export_dialog(self) -> bool:
         """File > Export converted curves (.anim, .chn, hscript)."""
         path, _ = QFileDialog.getSaveFileName(
-            self, "Export converted curves", "", self._write_filters()
+            self, "Export converted curves", self._dialog_path(""), self._write_filters()
         )
         return bool(path) and self.save_to(path)
+
+    def _dialog_path(self, name: str) -> str:
+        """Where a save dialog starts: ``name`` in the current file's folder, else in the last folder used."""
+        folder = str(self.path.parent) if self.path is not None else self.settings.last_folder
+        return str(Path(folder) / name) if folder else name
 
     def _write_filters(self) -> str:
         return ";;".join(
@@ -487,10 +548,12 @@ class MainWindow(QMainWindow):
         except Exception as error:
             self.show_error("Cannot save", f"{file}: {type(error).__name__}: {error}")
             return False
+        self.settings.last_folder = file.parent
         if self._is_save(spec.module):
             self.path = file
             self.model.document.source = file
             self.model.undo_stack.setClean()
+            self.settings.add_recent(file)
             self.status(f"Saved {file}")
         else:
             notes = conversion_notes(document)
@@ -508,7 +571,7 @@ class MainWindow(QMainWindow):
     def export_png_dialog(self) -> None:
         """File > Export view as PNG."""
         path, _ = QFileDialog.getSaveFileName(
-            self, "Export view as PNG", "curveview.png", "PNG image (*.png)"
+            self, "Export view as PNG", self._dialog_path("curveview.png"), "PNG image (*.png)"
         )
         if path:
             self.export_png(path)
@@ -571,8 +634,13 @@ class MainWindow(QMainWindow):
         self.error_box = box
 
     def closeEvent(self, event: QCloseEvent) -> None:
-        """Ask before closing over unsaved changes."""
+        """Ask before closing over unsaved changes; remember the layout and View options."""
         if self.maybe_discard_changes():
+            self.settings.save_window(self)
+            self.settings.save_options(self.options)
+            problem = self.settings.sync()
+            if problem:
+                print(f"curveview: {problem}", file=sys.stderr)
             event.accept()
         else:
             event.ignore()
@@ -668,6 +736,7 @@ class MainWindow(QMainWindow):
         return super().eventFilter(watched, event)
 
     def _options_changed(self) -> None:
+        self.settings.save_options(self.options)
         state = self.model.state()
         fps = state.fps if state is not None else 24.0
         self.houdini_plot.update_axis(fps)
@@ -676,6 +745,13 @@ class MainWindow(QMainWindow):
     def _set_option(self, name: str, value: object) -> None:
         setattr(self.options, name, value)
         self.options.changed()
+
+    def reset_layout(self) -> None:
+        """View > Panels > Reset layout: every dock back where the window first put it."""
+        self.restoreState(self._default_layout)
+        for dock in (self.curve_dock, self.keys_dock, self.report_dock, self.messages_dock):
+            dock.show()
+        self.keys_dock.raise_()
 
     def status(self, message: str) -> None:
         """Show a message in the status bar."""
