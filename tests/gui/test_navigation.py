@@ -123,3 +123,27 @@ def test_alt_drag_box_selects_when_maya_navigation_is_off(window: MainWindow) ->
     drag(plot, start, end, steps=6, modifiers=Qt.KeyboardModifier.AltModifier)
     assert _x_range(plot) == pytest.approx(x_before)
     assert {1, 2} <= window.model.selection
+
+
+def _row_of(plot, value: float) -> float:  # type: ignore[no-untyped-def]
+    """The window row (pixels) where ``value`` is drawn in ``plot``."""
+    scene = plot.vb.mapViewToScene(QPointF(0.0, value))
+    return float(plot.mapTo(plot.window(), plot.mapFromScene(scene)).y())
+
+
+@pytest.mark.parametrize("zoom_in", ["maya", "houdini"])
+def test_both_plots_keep_the_same_range_through_window_resizes(
+    window: MainWindow, zoom_in: str
+) -> None:
+    """A value sits on the same row in both plots after zooming either one and resizing the window."""
+    plot = window.maya_plot if zoom_in == "maya" else window.houdini_plot
+    x0, x1 = _x_range(plot)
+    _wheel(plot, data_to_viewport(plot, x0 + 0.3 * (x1 - x0), 2.0), +1)
+    for size in ((1024, 700), (1300, 900), (1400, 900), (1200, 650), (1500, 1000)):
+        window.resize(*size)
+        for _ in range(3):
+            QApplication.processEvents()
+        maya, houdini = window.maya_plot, window.houdini_plot
+        assert maya.vb.viewRange() == houdini.vb.viewRange(), size
+        for value in (0.0, 3.5, 7.0):
+            assert _row_of(maya, value) == pytest.approx(_row_of(houdini, value), abs=0.5), size

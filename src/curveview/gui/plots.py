@@ -223,6 +223,27 @@ class EditViewBox(BoundsCache, pg.ViewBox):
             return
         super().mouseDragEvent(ev, axis)
 
+    def linkedViewChanged(self, view: pg.ViewBox | None, axis: int) -> None:
+        """Take the linked plot's range as it is: the two plots show the same frames and values.
+
+        pyqtgraph lines linked views up by their screen geometry instead,
+        using each one's size at the moment of the change.  A window resize
+        resizes the two plots one after the other, so the Houdini plot kept a
+        value range up to twice the Maya plot's until the next zoom.
+        """
+        if self.linksBlocked or view is None:
+            return
+        lo, hi = view.viewRange()[axis]
+        view.blockLink(True)
+        try:
+            self.enableAutoRange(axis, False)
+            if axis == pg.ViewBox.XAxis:
+                self.setXRange(lo, hi, padding=0)
+            else:
+                self.setYRange(lo, hi, padding=0)
+        finally:
+            view.blockLink(False)
+
 
 class CurvePlot(pg.PlotWidget):
     """One package's plot of the current curve.
