@@ -788,3 +788,17 @@ def test_export_each_package_format(
     for got, want in zip(written.curves, expected, strict=True):
         assert [k.frame for k in got.keys] == pytest.approx([k.frame for k in want.keys])
         assert [k.value for k in got.keys] == pytest.approx([k.value for k in want.keys], abs=1e-6)
+
+
+def test_the_window_fits_a_1024_pixel_wide_screen(window: MainWindow) -> None:
+    """Nothing holds the window wider than a small laptop screen; the strip's header wraps instead."""
+    window.resize(1024, 700)
+    for _ in range(3):
+        QApplication.processEvents()
+    window.model.flush()
+    QApplication.processEvents()
+    assert window.width() == 1024
+    header = window.strip.header
+    assert "reconstructed" in header.text()  # the demo's longest header
+    assert header.width() <= window.strip.width()
+    assert header.height() >= header.heightForWidth(header.width())  # every line of it shown

@@ -68,7 +68,7 @@ class DifferenceStrip(QWidget):
         self.sampler = sampler
         self.header = QLabel()
         self.header.setTextFormat(Qt.TextFormat.RichText)
-        self.header.setWordWrap(False)
+        self.header.setWordWrap(True)  # a narrow window wraps it instead of being held wide
         self.header.setContentsMargins(8, 2, 8, 0)
         self.readout = QLabel()
         self.readout.setContentsMargins(8, 0, 8, 2)
