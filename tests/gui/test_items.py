@@ -156,3 +156,35 @@ def test_a_partial_repaint_of_a_line_draws_what_a_full_paint_draws(qapp, make, w
     for exposed in ((140.0, 0.0, 6.0, 200.0), (130.0, 0.0, 40.0, 200.0), (20.0, 0.0, 3.0, 200.0)):
         assert _paint_curve(curve, exposed) == _clipped(full, exposed), exposed
     assert _paint_curve(curve, (140.0, 0.0, 6.0, 200.0)) != _clipped(full, (20.0, 0.0, 3.0, 200.0))
+
+
+@pytest.mark.parametrize("dpr", [1.0, 1.5, 2.0, 2.5])
+def test_a_two_pixel_line_looks_the_same_on_a_high_density_screen(dpr: float) -> None:
+    """Across a 2-pixel line, coverage rises to one peak and falls (no stripe), and its ink is what it is at 1x."""
+    from PySide6.QtGui import QImage, QPainter, QTransform
+
+    image = QImage(int(200 * dpr), int(120 * dpr), QImage.Format.Format_ARGB32_Premultiplied)
+    image.setDevicePixelRatio(dpr)
+    image.fill(0)
+    item = PixelCurve("#E69F00", width=2)
+    frames = np.linspace(0.0, 40.0, 400)
+    item.setData(frames, 100.0 * np.tanh((frames - 20.0) / 3.0))  # steep in the middle
+    painter = QPainter(image)
+    painter.setTransform(QTransform(5.0, 0.0, 0.0, -0.5, 0.0, 60.0))  # logical pixels
+    item.paint(painter, None, None)
+    painter.end()
+    ink, cores = [], []
+    for row in range(image.height()):
+        alpha = np.array([image.pixelColor(x, row).alpha() for x in range(image.width())])
+        covered = np.flatnonzero(alpha)
+        if not covered.size:
+            continue
+        inside = alpha[covered[0] : covered[-1] + 1]
+        ink.append(inside.sum() / 255.0 / dpr)  # logical pixels of ink across the line
+        if inside.size <= 6 * dpr:  # a row across the steep part
+            cores.append(int(inside.max()))
+    # At 1x a row across the steep part holds about 1.7 px of ink (three passes 0.7 px
+    # apart) with a solid core; passes a device pixel wide, 1.4 device pixels apart, held
+    # 1.1 px, the core of many rows only partly covered.
+    assert 1.55 <= float(np.median(ink)) <= 1.9, np.median(ink)
+    assert len(cores) > 20 and min(cores) >= 200, sorted(cores)[:5]  # 222 at 1x

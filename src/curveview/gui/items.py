@@ -14,6 +14,7 @@ view (data) coordinates; it never holds curve keys, only what to draw.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -246,7 +247,7 @@ class PixelCurve(_ViewItem):
                 group = None if group is None else group[keep]
                 if x.size < 2:
                     return
-        offsets = _OFFSETS_2PX if self._width >= 2 else _OFFSETS_1PX
+        offsets = pass_offsets(self._width, p.device().devicePixelRatioF())
         decimated = not self._pairs and self._decimated(tr)
         if not self._pairs and not decimated and self._paint_sparse(p, tr, x, y, offsets):
             return
@@ -325,7 +326,7 @@ class PixelCurve(_ViewItem):
         groups: list[tuple[QPen, FloatArray]] = [(self._pen, seg)]
         if group is not None and group.any():
             groups = [(self._pen, seg[~group]), (self._pen2, seg[group])]
-        offsets = _OFFSETS_2PX if self._width >= 2 else _OFFSETS_1PX
+        offsets = pass_offsets(self._width, p.device().devicePixelRatioF())
         p.save()
         try:
             p.resetTransform()
@@ -387,8 +388,31 @@ class PixelCurve(_ViewItem):
 
 
 _OFFSETS_1PX = ((0.0, 0.0),)
-#: A 2-pixel line as three one-pixel antialiased passes.
+#: A 2-pixel line as three one-pixel antialiased passes (a thick antialiased pen is 30-60x slower).
 _OFFSETS_2PX = ((0.0, 0.0), (0.7, 0.0), (0.0, 0.7))
+
+
+@functools.cache
+def pass_offsets(width: float, dpr: float) -> tuple[tuple[float, float], ...]:
+    """Offsets (logical pixels) of the one-device-pixel passes that draw a line ``width`` pixels wide.
+
+    A cosmetic pen one pixel wide is one *device* pixel wide.  At 1x the
+    2-pixel line is three passes 0.7 px apart: about 1.7 px of ink.  On a
+    screen with ``dpr`` device pixels per pixel those passes would be 1.4
+    device pixels apart (at 2x), leaving a dark stripe between them, and the
+    line would be thinner.  There the passes are spread over
+    ``0.7 + (1 - 1/dpr)`` px, at most one device pixel apart, so the line
+    keeps its 1.7 px in logical pixels (up to 2.5x; denser screens get at
+    most 9 passes, and a line a little thinner).
+    """
+    if width < 2:
+        return _OFFSETS_1PX
+    if dpr <= 1.0:
+        return _OFFSETS_2PX
+    spread = 0.7 + (1.0 - 1.0 / dpr)
+    splits = min(4, max(1, math.ceil(spread * dpr - 1e-9)))
+    steps = [spread * k / splits for k in range(1, splits + 1)]
+    return ((0.0, 0.0), *((d, 0.0) for d in steps), *((0.0, d) for d in steps))
 
 
 def _polygon(px: FloatArray, py: FloatArray) -> QPolygonF:
