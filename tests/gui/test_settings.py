@@ -230,7 +230,7 @@ def test_view_options_and_layout_come_back_next_session(
     win.axis_combo.setCurrentIndex(win.axis_combo.findData("frames"))
     win.axis_combo.activated.emit(win.axis_combo.currentIndex())
     win.keys_dock.close()
-    win.resize(1250, 650)
+    win.resize(760, 650)  # within the offscreen screen (800 x 800): Qt fits a restored window to it
     QApplication.processEvents()
     close(win)
 
@@ -243,9 +243,7 @@ def test_view_options_and_layout_come_back_next_session(
     assert win.axis_combo.currentData() == "frames"
     assert "frame" in win.houdini_plot.getAxis("bottom").labelText
     assert not win.keys_dock.isVisible() and win.curve_dock.isVisible()
-    # Qt fits a restored window to the screen: the offscreen one is 800 px wide, so the
-    # width comes back as the window's minimum; the height (the screen is 800 high) is kept.
-    assert win.height() == 650 and win.width() == win.minimumSizeHint().width()
+    assert (win.width(), win.height()) == (760, 650)
 
     panels = {a.text(): a for a in win.view_menu.actions() if a.menu()}["&Panels"].menu()
     keys_toggle = action(panels, "Keys")
@@ -263,3 +261,11 @@ def test_a_window_without_settings_writes_none(tmp_path: Path, monkeypatch) -> N
     assert run(screenshot=str(tmp_path / "shot.png")) == 0
     assert (tmp_path / "shot.png").stat().st_size > 0
     assert not os.path.exists(ini)  # a screenshot neither reads nor writes the user's settings
+
+
+def test_a_first_window_fits_the_screen(windows: list[MainWindow], qtbot) -> None:  # type: ignore[no-untyped-def]
+    win = open_window(windows, Settings(), qtbot)  # nothing remembered
+    room = win.screen().availableGeometry()  # 800 x 800 offscreen
+    assert room.width() < 1600
+    assert win.width() <= room.width() and win.height() <= room.height()
+    assert win.width() >= 0.9 * room.width()

@@ -172,7 +172,7 @@ class MainWindow(QMainWindow):
         for plot in (self.maya_plot, self.houdini_plot):
             plot.installEventFilter(self)
         self.setAcceptDrops(True)
-        self.resize(1600, 1000)
+        self._fit_default_size()
         self._default_layout = self.saveState()
         self.settings.restore_window(self)
         self.load_document(demo_document(), None)
@@ -745,6 +745,16 @@ class MainWindow(QMainWindow):
     def _set_option(self, name: str, value: object) -> None:
         setattr(self.options, name, value)
         self.options.changed()
+
+    def _fit_default_size(self) -> None:
+        """1600 x 1000, or 95 % of a smaller screen (a first run on a laptop fits on it)."""
+        width, height = 1600, 1000
+        screen = self.screen()
+        if screen is not None:
+            room = screen.availableGeometry()
+            width = min(width, int(room.width() * 0.95))
+            height = min(height, int(room.height() * 0.95))
+        self.resize(width, height)
 
     def reset_layout(self) -> None:
         """View > Panels > Reset layout: every dock back where the window first put it."""
