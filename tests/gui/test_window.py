@@ -512,37 +512,145 @@ def test_broken_file_keeps_the_document(window: MainWindow, tmp_path: Path) -> N
     assert "no such file" in window.last_error
 
 
-def test_reading_and_writing_show_a_wait_cursor(
+def test_reading_and_writing_run_while_the_window_paints(
     window: MainWindow, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """A big file takes seconds: while it is read or written the cursor waits and the status bar says so."""
+    """A long read or write runs in a thread: the event loop goes on, the cursor waits, a dialog names the file."""
+    import threading
+    import time
+
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QProgressDialog, QPushButton
+
     from curveview import formats
+    from curveview.gui import background
     from curveview.gui import window as window_module
 
-    seen: list[tuple[object, str]] = []
+    monkeypatch.setattr(background, "PROGRESS_DELAY_MS", 100)
+    threads: list[str] = []
 
-    def watched(function):  # type: ignore[no-untyped-def]
+    def slow(function):  # type: ignore[no-untyped-def]
         def call(*args, **kwargs):  # type: ignore[no-untyped-def]
-            cursor = QApplication.overrideCursor()
-            seen.append((cursor.shape() if cursor else None, window.statusBar().currentMessage()))
+            threads.append(threading.current_thread().name)
+            time.sleep(0.5)
             return function(*args, **kwargs)
 
         return call
 
-    monkeypatch.setattr(window_module.formats, "load", watched(formats.load))
-    monkeypatch.setattr(window_module.formats, "save", watched(formats.save))
+    monkeypatch.setattr(window_module.formats, "load", slow(formats.load))
+    monkeypatch.setattr(window_module.formats, "save", slow(formats.save))
+    seen: list[tuple[object, str, str, bool]] = []
+
+    def sample() -> None:  # on the event loop's thread, while the file is read or written
+        cursor = QApplication.overrideCursor()
+        dialogs = [d for d in window.findChildren(QProgressDialog) if d.isVisible()]
+        seen.append(
+            (
+                cursor.shape() if cursor else None,
+                window.statusBar().currentMessage(),
+                dialogs[0].labelText() if dialogs else "",
+                bool(dialogs and dialogs[0].findChildren(QPushButton)),
+            )
+        )
+
+    timer = QTimer()
+    timer.timeout.connect(sample)
+    timer.start(20)
     path = tmp_path / "curves.anim"
     assert window.save_to(path), window.last_error
+    saving, seen[:] = list(seen), []
     window.ask_unsaved = lambda: "discard"
     assert window.open_path(path), window.last_error
-    assert not window.open_path(tmp_path / "missing.anim")
+    opening = list(seen)
+    timer.stop()
+    assert threads == ["curveview-file", "curveview-file"]
     wait = Qt.CursorShape.WaitCursor
-    assert seen == [
-        (wait, "Saving curves.anim…"),
-        (wait, "Opening curves.anim…"),
-        (wait, "Opening missing.anim…"),
-    ]
-    assert QApplication.overrideCursor() is None  # restored after success and failure
+    for samples, verb, cancel in ((saving, "Saving", False), (opening, "Opening", True)):
+        assert len(samples) >= 10  # the event loop ran every 20 ms through the 0.5 s
+        assert {(c, m) for c, m, _, _ in samples} == {(wait, f"{verb} curves.anim…")}
+        shown = [(label, button) for _, _, label, button in samples if label]
+        assert shown, samples  # the dialog came up after 0.1 s
+        assert all(label.startswith(f"{verb} curves.anim") for label, _ in shown)
+        assert all(button == cancel for _, button in shown)  # a write cannot be cancelled
+    assert "kB)" in opening[-1][2]  # the size of the file being read
+    assert QApplication.overrideCursor() is None
+    assert not [d for d in window.findChildren(QProgressDialog) if d.isVisible()]
+
+
+def test_cancelling_an_open_keeps_the_document(
+    window: MainWindow, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Cancel returns at once with nothing changed; the read's late result is thrown away."""
+    import threading
+
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QProgressDialog, QPushButton
+
+    from curveview import formats
+    from curveview.gui import background
+    from curveview.gui import window as window_module
+
+    monkeypatch.setattr(background, "PROGRESS_DELAY_MS", 50)
+    path = tmp_path / "other.anim"
+    formats.save(cv.Document(curves=[MayaCurve(keys=(MayaKey(1, 5.0), MayaKey(9, 6.0)))]), path)
+    release = threading.Event()
+    finished = threading.Event()
+    load = formats.load
+
+    def held(*args, **kwargs):  # type: ignore[no-untyped-def]
+        release.wait(10.0)
+        try:
+            return load(*args, **kwargs)
+        finally:
+            finished.set()
+
+    monkeypatch.setattr(window_module.formats, "load", held)
+    state = window.model.state()
+
+    def press_cancel() -> None:
+        dialogs = [d for d in window.findChildren(QProgressDialog) if d.isVisible()]
+        if dialogs:
+            dialogs[0].findChild(QPushButton).click()
+        else:
+            QTimer.singleShot(20, press_cancel)
+
+    QTimer.singleShot(20, press_cancel)
+    assert not window.open_path(path)
+    assert window.model.state() is state and window.path is None
+    assert "cancelled" in window.statusBar().currentMessage()
+    assert window.errors == []
+    release.set()
+    assert finished.wait(10.0)
+    for _ in range(5):
+        QApplication.processEvents()
+    assert window.model.state() is state and window.path is None  # the late result is dropped
+
+
+def test_the_window_stays_open_while_a_file_is_read(
+    window: MainWindow, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A close during a read waits: the window closes only after the read."""
+    import time
+
+    from PySide6.QtCore import QTimer
+
+    from curveview import formats
+    from curveview.gui import window as window_module
+
+    path = tmp_path / "curves.anim"
+    formats.save(window.model.current_document(), path)
+    closes: list[bool] = []
+
+    load = formats.load
+
+    def slow(*args, **kwargs):  # type: ignore[no-untyped-def]
+        time.sleep(0.4)
+        return load(*args, **kwargs)
+
+    monkeypatch.setattr(window_module.formats, "load", slow)
+    QTimer.singleShot(200, lambda: closes.append(window.close()))
+    assert window.open_path(path)
+    assert closes == [False] and window.isVisible() and window.path == path
 
 
 def test_close_asks_first(window: MainWindow) -> None:
@@ -692,6 +800,9 @@ def test_drop_a_file_opens_it(window: MainWindow, corpus: Path) -> None:
         Qt.KeyboardModifier.NoModifier,
     )
     window.dropEvent(event)
+    assert window.path != path  # opened once the drop has returned
+    for _ in range(5):
+        QApplication.processEvents()
     assert window.path == path
     assert window.curve_dock.names() == [c.name for c in cv.load(path).curves]
 

@@ -49,6 +49,7 @@ from curveview import formats
 from curveview.demo import demo_document
 from curveview.document import Document, FormatError
 from curveview.gui import theme
+from curveview.gui.background import CancelledError, run_with_progress
 from curveview.gui.docks import CurveListDock, ReportDock
 from curveview.gui.model import EditorModel
 from curveview.gui.plots import CurvePlot, PlotOptions
@@ -67,6 +68,15 @@ _EXPORT_PACKAGE = {"anim": MAYA, "chn": HOUDINI, "hscript": HOUDINI, "json_doc":
 
 def _unit_label(name: str, rate: float) -> str:
     return f"{name} ({rate:g} fps)"
+
+
+def _size_text(file: Path) -> str:
+    """`` (98.7 MB)`` for a file of that size; empty if it cannot be read."""
+    try:
+        size = file.stat().st_size
+    except OSError:
+        return ""
+    return f" ({size / 1e6:.1f} MB)" if size >= 1e6 else f" ({size / 1e3:.0f} kB)"
 
 
 def conversion_notes(document: Document) -> list[str]:
@@ -105,6 +115,7 @@ class MainWindow(QMainWindow):
         self.ask_unsaved: Callable[[], str] = self._ask_unsaved_dialog
         self.show_error: Callable[[str, str], None] = self._show_error_box
         self.cursor_frame = 1.0
+        self._file_busy = False  # a file is being read or written (the event loop still runs)
         self._updating_controls = False
 
         self.maya_plot = CurvePlot(self.model, self.sampler, MAYA, self.options)
@@ -440,7 +451,12 @@ class MainWindow(QMainWindow):
         file = Path(path)
         try:
             with self._busy(f"Opening {file.name}…"):
-                document = formats.load(file)
+                document = run_with_progress(
+                    self, f"Opening {file.name}{_size_text(file)}…", lambda: formats.load(file)
+                )
+        except CancelledError:
+            self.status(f"Opening {file.name} cancelled; nothing changed")
+            return False
         except FormatError as error:
             self.show_error("Cannot open file", str(error))
             return False
@@ -461,13 +477,19 @@ class MainWindow(QMainWindow):
 
     @contextmanager
     def _busy(self, message: str) -> Iterator[None]:
-        """A wait cursor and a status message while a file is read or written (a big one takes seconds)."""
+        """A wait cursor and a status message while a file is read or written (a big one takes seconds).
+
+        The reading or writing runs in a thread (:func:`run_with_progress`):
+        the window keeps painting, and a long one shows a progress dialog.
+        """
         self.statusBar().showMessage(message)
+        self._file_busy = True
         QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
         self.statusBar().repaint()  # shown now: the event loop does not run until the file is done
         try:
             yield
         finally:
+            self._file_busy = False
             QApplication.restoreOverrideCursor()
             self.statusBar().clearMessage()
 
@@ -541,7 +563,12 @@ class MainWindow(QMainWindow):
                     if package
                     else self.model.current_document()
                 )
-                formats.save(document, file)
+                run_with_progress(
+                    self,
+                    f"Saving {file.name}…",
+                    lambda: formats.save(document, file),
+                    cancellable=False,
+                )
         except FormatError as error:
             self.show_error("Cannot save", str(error))
             return False
@@ -635,6 +662,9 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event: QCloseEvent) -> None:
         """Ask before closing over unsaved changes; remember the layout and View options."""
+        if self._file_busy:
+            event.ignore()  # the window closes once the file is read or written (or cancelled)
+            return
         if self.maybe_discard_changes():
             self.settings.save_window(self)
             self.settings.save_options(self.options)
@@ -655,7 +685,8 @@ class MainWindow(QMainWindow):
         files = [u.toLocalFile() for u in event.mimeData().urls() if u.isLocalFile()]
         if files:
             event.acceptProposedAction()
-            self.open_path(files[0])
+            # Opened once the drop has returned: a long read must not hold the drag's source.
+            QTimer.singleShot(0, lambda: self.open_path(files[0]))
 
     def _update_title(self, *args: object) -> None:
         name = self.path.name if self.path else "demo"
