@@ -784,6 +784,42 @@ def test_screenshot_run(tmp_path: Path, qapp) -> None:  # type: ignore[no-untype
     assert run(str(tmp_path / "nope.anim"), str(tmp_path / "x.png")) == 2
 
 
+def test_run_shows_the_window_and_then_opens_the_file(
+    tmp_path: Path, qapp, monkeypatch: pytest.MonkeyPatch
+) -> None:  # type: ignore[no-untyped-def]
+    """``curveview FILE``: the window is up (on the demo) before the file is read, then shows the file."""
+    from PySide6.QtCore import QTimer
+
+    from curveview import formats
+    from curveview.demo import demo_document
+    from curveview.gui.settings import SETTINGS_ENV
+
+    monkeypatch.setenv(SETTINGS_ENV, str(tmp_path / "settings.ini"))
+    path = tmp_path / "shot.anim"
+    formats.save(demo_document(), path)
+    seen: list[tuple[str, object]] = []
+
+    def the_window() -> MainWindow:
+        return next(
+            w for w in QApplication.topLevelWidgets() if isinstance(w, MainWindow) and w.isVisible()
+        )
+
+    def first() -> None:  # queued before run(): the first thing the event loop does
+        win = the_window()
+        seen.append(("first", win.path))
+
+    def later() -> None:
+        win = the_window()
+        seen.append(("later", win.path))
+        win.close()  # nothing edited: closes, and the application quits
+
+    QTimer.singleShot(0, first)
+    QTimer.singleShot(400, later)
+    QTimer.singleShot(10_000, qapp.quit)  # never hang the suite
+    assert run(str(path)) == 0
+    assert seen == [("first", None), ("later", path)]
+
+
 def test_drop_a_file_opens_it(window: MainWindow, corpus: Path) -> None:
     """Dropping a file on the window opens it (houdini/sidefxlabs_splatter_sphere2.chn)."""
     from PySide6.QtCore import QMimeData, QUrl

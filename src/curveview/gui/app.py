@@ -7,6 +7,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QApplication
 
 from curveview.gui import theme
@@ -51,9 +52,9 @@ def run(path: str | None = None, screenshot: str | None = None) -> int:
     window = MainWindow(settings=None if screenshot is not None else Settings.for_user())
     if screenshot is not None:
         window.show_error = lambda title, message: print(f"curveview: {message}", file=sys.stderr)
-    if path is not None and not window.open_path(path) and screenshot is not None:
-        return 2
     if screenshot is not None:
+        if path is not None and not window.open_path(path):
+            return 2
         window.resize(*SCREENSHOT_SIZE)
         window.show()
         for _ in range(3):
@@ -66,4 +67,7 @@ def run(path: str | None = None, screenshot: str | None = None) -> int:
         window.close()
         return 0 if ok else 1
     window.show()
+    if path is not None:
+        # Opened from the event loop: the window is up at once, and a long read shows its progress.
+        QTimer.singleShot(0, lambda: window.open_path(path))
     return int(app.exec())
