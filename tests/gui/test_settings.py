@@ -269,3 +269,12 @@ def test_a_first_window_fits_the_screen(windows: list[MainWindow], qtbot) -> Non
     assert room.width() < 1600
     assert win.width() <= room.width() and win.height() <= room.height()
     assert win.width() >= 0.9 * room.width()
+
+
+def test_settings_that_cannot_be_written_say_why(tmp_path: Path) -> None:
+    folder = tmp_path / "a folder"
+    folder.mkdir()
+    settings = Settings.at(folder)
+    settings.add_recent(tmp_path / "take.anim")
+    problem = settings.sync()
+    assert problem is not None and str(folder) in problem and "it is a folder" in problem

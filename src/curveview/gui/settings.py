@@ -156,7 +156,8 @@ class Settings:
             isinstance(self.store, QSettings)
             and self.store.status() == QSettings.Status.AccessError
         ):
-            return f"settings {self.origin}: could not be written (no permission?)"
+            why = "it is a folder" if os.path.isdir(self.origin) else "no permission to write there"
+            return f"settings {self.origin}: could not be written ({why}); nothing was remembered"
         return None
 
     # -- recent files ---------------------------------------------------------------------------
