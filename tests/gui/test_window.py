@@ -949,3 +949,35 @@ def test_the_window_fits_a_1024_pixel_wide_screen(window: MainWindow) -> None:
     assert "reconstructed" in header.text()  # the demo's longest header
     assert header.width() <= window.strip.width()
     assert header.height() >= header.heightForWidth(header.width())  # every line of it shown
+
+
+def test_copy_keys_puts_their_rows_on_the_clipboard_at_full_precision(window: MainWindow) -> None:
+    """Edit > Copy keys as text: a header and one tab-separated row per key; numbers read back exactly."""
+    from curveview.gui.table import COLUMNS
+
+    state = window.model.state()
+    last = state.n_keys - 1
+    window.model.set_selection({last, 1})
+    window.act_copy.trigger()
+    lines = QApplication.clipboard().text().splitlines()
+    assert lines[0].split("\t") == ["Key", *(header for _, header, _ in COLUMNS)]
+    rows = [dict(zip(lines[0].split("\t"), line.split("\t"), strict=True)) for line in lines[1:]]
+    assert [r["Key"] for r in rows] == ["1", str(last)]
+    for row in rows:
+        i = int(row["Key"])
+        assert float(row["Frame"]) == state.frames[i]
+        assert float(row["Value"]) == state.source_keys[i].value
+        assert float(row["Maya out angle°"]) == state.maya_out_angle[i]  # bit for bit
+        assert float(row["Maya in weight"]) == state.maya_in_weight[i]
+        assert float(row["Houdini out slope"]) == state.h_out_slope[i]
+        assert float(row["Houdini in accel"]) == state.h_in_accel[i]
+        assert row["Out type"] == state.maya.keys[i].out_type
+    assert rows[0]["Houdini function"] == state.houdini.keys[1].function
+    # The last key has no segment after it: no out accel ratio, no function.
+    assert rows[1]["Out accel ratio"] == "" and rows[1]["Houdini function"] == ""
+    # Not the 6 significant digits the table shows (-4.23185 for a slope of -4.2318...).
+    shown = window.table.table_model.index(1, column_of("h_out_slope")).data()
+    assert rows[0]["Houdini out slope"] != shown and float(shown) != state.h_out_slope[1]
+    window.model.set_selection(set())
+    assert not window.copy_keys()
+    assert "Select keys" in window.statusBar().currentMessage()

@@ -14,6 +14,7 @@ why in the status bar.  The selection is the model's, shared with the plots.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -323,6 +324,30 @@ def cell_text(state: CurveState, row: int, field: str) -> str:
     value = cell_value(state, row, field)
     assert isinstance(value, float)
     return "" if math.isnan(value) else _fmt(value)
+
+
+def rows_as_text(state: CurveState, rows: Sequence[int]) -> str:
+    """Rows as tab-separated text, a header line first, for Edit > Copy keys.
+
+    Numbers are written at full precision (Python's shortest round-trip
+    form), not as the table rounds them, so that they read back bit for bit;
+    tangent types and Houdini functions as stored (``fixed``, ``bezier()``);
+    a cell with no number (an end key's accel ratio) is empty.
+    """
+    lines = ["\t".join(["Key", *(header for _, header, _ in COLUMNS)])]
+    for row in rows:
+        cells = [str(row)]
+        for field in FIELDS:
+            try:
+                value = cell_value(state, row, field)
+            except ValueError:  # an accel ratio the conversion refuses: no number to give
+                value = math.nan
+            if isinstance(value, str):
+                cells.append(value)
+            else:
+                cells.append("" if math.isnan(value) else repr(value))
+        lines.append("\t".join(cells))
+    return "\n".join(lines) + "\n"
 
 
 def row_texts(state: CurveState, row: int) -> tuple[str, ...]:

@@ -57,7 +57,7 @@ from curveview.gui.sampling import Sampler
 from curveview.gui.settings import Settings
 from curveview.gui.state import HOUDINI, MAYA, source_kind
 from curveview.gui.strip import DifferenceStrip
-from curveview.gui.table import KeyTable
+from curveview.gui.table import KeyTable, rows_as_text
 from curveview.houdini import EXTRAPOLATIONS, FUNCTIONS
 from curveview.maya import INFINITY_MODES, TANGENT_TYPES
 from curveview.units import MAYA_TIME_UNITS, maya_unit_from_fps
@@ -233,6 +233,13 @@ class MainWindow(QMainWindow):
         self.act_select_all = QAction(
             "Select all keys", self, shortcut=QKeySequence("Ctrl+A"), triggered=self._select_all
         )
+        self.act_copy = QAction(
+            "&Copy keys as text",
+            self,
+            shortcut=QKeySequence.StandardKey.Copy,
+            triggered=self.copy_keys,
+            statusTip="The selected keys' rows, tab-separated at full precision (for a spreadsheet or a bug report)",
+        )
         for act in (
             self.act_undo,
             self.act_redo,
@@ -240,6 +247,7 @@ class MainWindow(QMainWindow):
             self.act_frame_sel,
             self.act_frame_all,
             self.act_select_all,
+            self.act_copy,
         ):
             self.addAction(act)
 
@@ -331,6 +339,7 @@ class MainWindow(QMainWindow):
         edit.addAction(self.act_redo)
         edit.addSeparator()
         edit.addAction(self.act_select_all)
+        edit.addAction(self.act_copy)
         edit.addAction(self.act_delete)
         tangents = edit.addMenu("&Tangents")
         tangents.aboutToShow.connect(lambda: self._fill_tangent_menu(tangents))
@@ -988,6 +997,17 @@ class MainWindow(QMainWindow):
             else float(state.frames[rows[-1]])
         )
         self.frame_range(first, last, rows)
+
+    def copy_keys(self) -> bool:
+        """Edit > Copy keys as text: the selected keys' table rows to the clipboard (:func:`rows_as_text`)."""
+        state = self.model.state()
+        rows = sorted(self.model.selection)
+        if state is None or not rows:
+            self.status("Select keys to copy them")
+            return False
+        QApplication.clipboard().setText(rows_as_text(state, rows))
+        self.status(f"Copied {len(rows)} key(s) as tab-separated text, numbers at full precision")
+        return True
 
     def _select_all(self) -> None:
         state = self.model.state()
