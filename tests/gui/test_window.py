@@ -981,3 +981,31 @@ def test_copy_keys_puts_their_rows_on_the_clipboard_at_full_precision(window: Ma
     window.model.set_selection(set())
     assert not window.copy_keys()
     assert "Select keys" in window.statusBar().currentMessage()
+
+
+def test_hovering_a_key_or_handle_shows_its_numbers_in_both_conventions(
+    window: MainWindow, qtbot
+) -> None:  # type: ignore[no-untyped-def]
+    """A real mouse move over a key, then over its out-handle, then away: the tooltip follows."""
+    from PySide6.QtWidgets import QToolTip
+
+    plot = window.maya_plot
+    state = window.model.state()
+    none = Qt.MouseButton.NoButton
+    key = data_to_viewport(plot, float(state.frames[1]), float(state.maya_values[1]))
+    send_mouse(plot.viewport(), QEvent.Type.MouseMove, key, none, none)
+    text = QToolTip.text()
+    assert text.startswith("Key 1 · frame 13 (0.5 s) · value 6")
+    assert f"{state.maya_out_angle[1]:.6g}°" in text and f"{state.h_out_slope[1]:.6g}" in text
+    assert f"accel {state.h_in_accel[1]:.6g}" in text
+    handle = plot.mapFromScene(plot.handle_scene_pos(0, "out"))  # where it is drawn
+    assert plot.hit_test(plot.mapToScene(handle)) == gplots.Hit("handle", 0, "out")
+    send_mouse(plot.viewport(), QEvent.Type.MouseMove, handle, none, none)
+    text = QToolTip.text()
+    assert text.startswith("Key 0, out handle (frame 1)")
+    assert f"angle {state.maya_out_angle[0]:.6g}°, weight {state.maya_out_weight[0]:.6g}" in text
+    assert f"slope {state.h_out_slope[0]:.6g}, accel {state.h_out_accel[0]:.6g}" in text
+    (x0, x1), (y0, y1) = plot.vb.viewRange()
+    away = data_to_viewport(plot, x0 + 0.5 * (x1 - x0), y0 + 0.93 * (y1 - y0))
+    send_mouse(plot.viewport(), QEvent.Type.MouseMove, away, none, none)
+    qtbot.waitUntil(lambda: not QToolTip.isVisible(), timeout=3000)  # Qt hides it after a moment

@@ -35,14 +35,21 @@ import pyqtgraph as pg
 from numpy.typing import NDArray
 from PySide6.QtCore import QPointF, QRect, QRectF, Qt
 from PySide6.QtGui import QColor, QPen
-from PySide6.QtWidgets import QGraphicsRectItem, QGraphicsSceneMouseEvent, QMenu, QWidget
+from PySide6.QtWidgets import (
+    QApplication,
+    QGraphicsRectItem,
+    QGraphicsSceneMouseEvent,
+    QMenu,
+    QToolTip,
+    QWidget,
+)
 
 from curveview.gui import theme
 from curveview.gui.axis import Axis, axes
 from curveview.gui.items import BoundsCache, Markers, PixelCurve
 from curveview.gui.model import EditorModel
 from curveview.gui.sampling import Sampler
-from curveview.gui.state import MAYA, CurveState
+from curveview.gui.state import MAYA, CurveState, function_label, tangent_type_label
 
 FloatArray = NDArray[np.float64]
 
@@ -364,6 +371,8 @@ class CurvePlot(pg.PlotWidget):
         self.setMouseTracking(True)
         _skip_hover_while_dragging(self.scene())
         _moves_straight_to_drag(self)
+        self._hovered: Hit | None = None
+        self.scene().sigMouseMoved.connect(self._hover)
 
     # -- drawing ------------------------------------------------------------------------
 
@@ -755,6 +764,22 @@ class CurvePlot(pg.PlotWidget):
                 best = (float(score[j]), Hit("handle", int(geo.handle_key[j]), side))
         return best[1] if best else None
 
+    def _hover(self, scene_pos: QPointF) -> None:
+        """Over a key or handle (no button down), a tooltip gives its numbers in both conventions."""
+        if QApplication.mouseButtons() != Qt.MouseButton.NoButton or self._drag is not None:
+            return
+        state = self.model.state()
+        inside = self.vb.sceneBoundingRect().contains(scene_pos)
+        hit = self.hit_test(scene_pos) if inside and state is not None else None
+        if hit == self._hovered:
+            return
+        self._hovered = hit
+        if hit is None or state is None:
+            QToolTip.hideText()
+            return
+        pos = self.mapToGlobal(self.mapFromScene(scene_pos))
+        QToolTip.showText(pos, hit_description(state, hit), self.viewport())
+
     def handle_scene_pos(self, index: int, side: str) -> QPointF | None:
         """Where handle ``side`` of key ``index`` is drawn (scene pixels), or None if not shown."""
         geo = self.geometry()
@@ -1058,6 +1083,42 @@ def _moves_straight_to_drag(plot: CurvePlot) -> None:
             original(ev)
 
     scene.mouseMoveEvent = move
+
+
+def hit_description(state: CurveState, hit: Hit) -> str:
+    """What a plot's tooltip says of a key or handle: its numbers as Maya and as Houdini have them."""
+    i = hit.index
+    maya_key, houdini_key = state.maya.keys[i], state.houdini.keys[i]
+    source = "Maya curve" if state.kind == MAYA else "Houdini channel"
+    last = i == state.n_keys - 1
+    function = "" if last else function_label(state.h_functions[i], houdini_key.function)
+    if hit.kind == "handle":
+        side = hit.side
+        tangent_type = str(getattr(maya_key, f"{side}_type"))
+        lines = [
+            f"Key {i}, {side} handle (frame {state.frames[i]:.6g}) · {source}",
+            f"Maya: {tangent_type_label(tangent_type)}, angle {getattr(state, f'maya_{side}_angle')[i]:.6g}°,"
+            f" weight {getattr(state, f'maya_{side}_weight')[i]:.6g}",
+            f"Houdini: slope {getattr(state, f'h_{side}_slope')[i]:.6g},"
+            f" accel {getattr(state, f'h_{side}_accel')[i]:.6g}",
+        ]
+        if side == "out" and function:
+            lines[-1] += f" · {function}"
+        return "\n".join(lines)
+    value = f"value {state.maya_values[i]:.6g}"
+    if houdini_key.in_value is not None and houdini_key.in_value != houdini_key.value:
+        value = f"value {houdini_key.in_value:.6g} → {houdini_key.value:.6g} (untied in Houdini)"
+    seconds = (state.frames[i] - 1.0) / state.fps
+    lines = [
+        f"Key {i} · frame {state.frames[i]:.6g} ({seconds:.6g} s) · {value} · {source}",
+        f"Maya: in {tangent_type_label(maya_key.in_type)} {state.maya_in_angle[i]:.6g}°"
+        f" w {state.maya_in_weight[i]:.6g} · out {tangent_type_label(maya_key.out_type)}"
+        f" {state.maya_out_angle[i]:.6g}° w {state.maya_out_weight[i]:.6g}",
+        f"Houdini: in slope {state.h_in_slope[i]:.6g} accel {state.h_in_accel[i]:.6g}"
+        f" · out slope {state.h_out_slope[i]:.6g} accel {state.h_out_accel[i]:.6g}"
+        + (f" · {function}" if function else ""),
+    ]
+    return "\n".join(lines)
 
 
 def _skip_hover_while_dragging(scene: pg.GraphicsScene) -> None:
