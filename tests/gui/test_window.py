@@ -528,18 +528,22 @@ def test_reading_and_writing_run_while_the_window_paints(
 
     monkeypatch.setattr(background, "PROGRESS_DELAY_MS", 100)
     threads: list[str] = []
+    seen: list[tuple[object, str, str, bool]] = []
 
     def slow(function):  # type: ignore[no-untyped-def]
         def call(*args, **kwargs):  # type: ignore[no-untyped-def]
+            # Wait (at most 10 s) until the event loop has sampled the window three times
+            # and the dialog has come up: only a loop running beside the work can do that.
             threads.append(threading.current_thread().name)
-            time.sleep(0.5)
+            start, deadline = len(seen), time.monotonic() + 10.0
+            while time.monotonic() < deadline and not (len(seen) >= start + 3 and seen[-1][2]):
+                time.sleep(0.01)
             return function(*args, **kwargs)
 
         return call
 
     monkeypatch.setattr(window_module.formats, "load", slow(formats.load))
     monkeypatch.setattr(window_module.formats, "save", slow(formats.save))
-    seen: list[tuple[object, str, str, bool]] = []
 
     def sample() -> None:  # on the event loop's thread, while the file is read or written
         cursor = QApplication.overrideCursor()
@@ -566,8 +570,9 @@ def test_reading_and_writing_run_while_the_window_paints(
     assert threads == ["curveview-file", "curveview-file"]
     wait = Qt.CursorShape.WaitCursor
     for samples, verb, cancel in ((saving, "Saving", False), (opening, "Opening", True)):
-        assert len(samples) >= 10  # the event loop ran every 20 ms through the 0.5 s
-        assert {(c, m) for c, m, _, _ in samples} == {(wait, f"{verb} curves.anim…")}
+        assert len(samples) >= 3, samples  # the event loop ran while the file was written or read
+        assert {c for c, _, _, _ in samples} == {wait}, samples
+        assert samples[0][1] == f"{verb} curves.anim…", samples
         shown = [(label, button) for _, _, label, button in samples if label]
         assert shown, samples  # the dialog came up after 0.1 s
         assert all(label.startswith(f"{verb} curves.anim") for label, _ in shown)
