@@ -649,7 +649,9 @@ def test_the_window_stays_open_while_a_file_is_read(
     load = formats.load
 
     def slow(*args, **kwargs):  # type: ignore[no-untyped-def]
-        time.sleep(0.4)
+        deadline = time.monotonic() + 10.0
+        while not closes and time.monotonic() < deadline:  # until the close has been tried
+            time.sleep(0.01)
         return load(*args, **kwargs)
 
     monkeypatch.setattr(window_module.formats, "load", slow)
