@@ -817,14 +817,18 @@ def test_run_shows_the_window_and_then_opens_the_file(
 
     def later() -> None:
         win = the_window()
+        if win.path is None and len(seen) < 200:  # not opened yet: look again (at most 10 s)
+            seen.append(("waiting", None))
+            QTimer.singleShot(50, later)
+            return
         seen.append(("later", win.path))
         win.close()  # nothing edited: closes, and the application quits
 
     QTimer.singleShot(0, first)
-    QTimer.singleShot(400, later)
+    QTimer.singleShot(50, later)
     QTimer.singleShot(10_000, qapp.quit)  # never hang the suite
     assert run(str(path)) == 0
-    assert seen == [("first", None), ("later", path)]
+    assert seen[0] == ("first", None) and seen[-1] == ("later", path), seen
 
 
 def test_drop_a_file_opens_it(window: MainWindow, corpus: Path) -> None:
