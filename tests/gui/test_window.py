@@ -655,9 +655,16 @@ def test_the_window_stays_open_while_a_file_is_read(
         return load(*args, **kwargs)
 
     monkeypatch.setattr(window_module.formats, "load", slow)
-    QTimer.singleShot(200, lambda: closes.append(window.close()))
+    messages: list[str] = []
+
+    def try_to_close() -> None:
+        closes.append(window.close())
+        messages.append(window.statusBar().currentMessage())
+
+    QTimer.singleShot(200, try_to_close)
     assert window.open_path(path)
     assert closes == [False] and window.isVisible() and window.path == path
+    assert "being read or written" in messages[0]
 
 
 def test_close_asks_first(window: MainWindow) -> None:

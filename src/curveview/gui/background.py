@@ -8,9 +8,10 @@ the seconds and (for reads) offers Cancel.  The dialog blocks input to the
 window, so nothing can edit the document meanwhile.
 
 The readers and writers are Qt-free and touch nothing of the window, so they
-are safe in a thread; they hold the GIL for at most about 0.1 s at a time
-(measured on the 100 MB file: the event loop woke every 10 ms, median, and at
-worst after 139 ms).
+are safe in a thread.  They hold the GIL for at most about 0.2 s at a time
+(two scans over the whole 100 MB file at the start of a ``.ma``); opening that
+file, the window's event loop ran every 16 ms (median) with one gap of about
+0.25 s, as the dialog appeared.
 """
 
 from __future__ import annotations
@@ -75,8 +76,9 @@ def run_with_progress(
     started = time.perf_counter()
     switch = sys.getswitchinterval()
     # Each call from Qt into Python (a paint, a boundingRect) waits for the thread to hand
-    # over the GIL, up to this interval: at Python's 5 ms, the first repaint behind the
-    # dialog took 0.9 s; at 0.5 ms, 0.1 s, for a 2 % slower read.
+    # over the GIL, up to this interval.  Opening the 100 MB .ma, the event loop's longest
+    # gap was 0.87-0.90 s at Python's 5 ms and 0.25-0.27 s at 0.5 ms, and the read was no
+    # slower (5.4-5.6 s, against 5.8-6.0 s for formats.load alone).
     sys.setswitchinterval(min(switch, SWITCH_INTERVAL_S))
     try:
         thread.start()

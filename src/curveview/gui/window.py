@@ -417,7 +417,7 @@ class MainWindow(QMainWindow):
             self.open_path(path)
 
     def _fill_recent_menu(self) -> None:
-        """File > Open Recent: the recent files, newest first (missing ones greyed)."""
+        """File > Open Recent: the recent files, newest first (a file that has gone is marked missing)."""
         menu = self.recent_menu
         menu.clear()
         files = self.settings.recent_files()
@@ -494,7 +494,7 @@ class MainWindow(QMainWindow):
         self.statusBar().showMessage(message)
         self._file_busy = True
         QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
-        self.statusBar().repaint()  # shown now: the event loop does not run until the file is done
+        self.statusBar().repaint()  # shown now: a short read or write never lets the event loop run
         try:
             yield
         finally:
@@ -672,7 +672,8 @@ class MainWindow(QMainWindow):
     def closeEvent(self, event: QCloseEvent) -> None:
         """Ask before closing over unsaved changes; remember the layout and View options."""
         if self._file_busy:
-            event.ignore()  # the window closes once the file is read or written (or cancelled)
+            event.ignore()  # a file is being read or written; the dialog over the window says so
+            self.status("A file is being read or written: close the window once it is done")
             return
         if self.maybe_discard_changes():
             self.settings.save_window(self)
