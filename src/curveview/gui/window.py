@@ -1026,8 +1026,10 @@ HELP_TEXT = """Mouse
   Middle-drag: pan;  right-drag or wheel: zoom
   Alt+left/middle-drag: pan, Alt+right-drag: zoom (Maya-style, View menu)
   Click or drag in the difference strip: move the time cursor
+  Hover a key or a handle: its numbers as Maya and as Houdini have them
 
 Keys
   F frame selection · A frame all · Delete delete keys · Ctrl+A select all
+  Ctrl+C copy the selected keys as text (full precision, tab-separated)
   Ctrl+Z undo · Ctrl+Shift+Z redo · Ctrl+O open · Ctrl+S save · Ctrl+E export PNG
 """
