@@ -265,10 +265,10 @@ def test_a_window_without_settings_writes_none(tmp_path: Path, monkeypatch) -> N
 
 def test_a_first_window_fits_the_screen(windows: list[MainWindow], qtbot) -> None:  # type: ignore[no-untyped-def]
     win = open_window(windows, Settings(), qtbot)  # nothing remembered
-    room = win.screen().availableGeometry()  # 800 x 800 offscreen
-    assert room.width() < 1600
+    room = win.screen().availableGeometry()  # 800 x 800 offscreen: smaller than 1600 x 1000
     assert win.width() <= room.width() and win.height() <= room.height()
-    assert win.width() >= 0.9 * room.width()
+    assert win.width() >= min(1600, 0.9 * room.width())
+    assert win.height() >= min(1000, 0.9 * room.height())
 
 
 def test_settings_that_cannot_be_written_say_why(tmp_path: Path) -> None:

@@ -866,7 +866,9 @@ def test_export_view_png(window: MainWindow, tmp_path: Path) -> None:
     out = tmp_path / "view.png"
     assert window.export_png(out)
     image = QImage(str(out))
-    assert image.width() == window.central.width() and image.height() == window.central.height()
+    dpr = window.devicePixelRatioF()  # a high-density screen exports its device pixels
+    assert image.width() == round(window.central.width() * dpr)
+    assert image.height() == round(window.central.height() * dpr)
     colours = {
         image.pixelColor(x, y).name()
         for x in range(0, image.width(), 3)
