@@ -728,3 +728,50 @@ def test_huge_declared_count_fails_before_allocating(tmp_path: Path) -> None:
         match=r"huge\.ma:1: animCurve 'c': key 2 of 4294967296 has no time and value",
     ):
         cv.load(path)
+
+
+def test_progress_rises_to_one_and_its_exception_stops_the_read(tmp_path: Path) -> None:
+    """The benchmark's generated scene (2 MB, 600 curves): progress is reported, and can stop the read."""
+    from curveview import formats
+
+    scene = tmp_path / "scene.ma"
+    _bench_module().write_scene(scene, megabytes=2.0, curves=600)
+    fractions: list[float] = []
+    with_progress = formats.load(scene, progress=fractions.append)
+    assert len(fractions) >= 6
+    assert all(0.0 <= f <= 1.0 for f in fractions)
+    assert fractions == sorted(fractions)  # never goes back
+    assert fractions[0] < 0.2 and fractions[-1] > 0.85
+    plain = formats.load(scene)
+    assert [c.name for c in with_progress.curves] == [c.name for c in plain.curves]
+    assert all(
+        np.array_equal(a.values, b.values) and np.array_equal(a.frames, b.frames)
+        for a, b in zip(with_progress.curves, plain.curves, strict=True)
+    )
+
+    class StopError(ValueError):  # a ValueError: load wraps the readers' own into FormatError
+        pass
+
+    calls: list[float] = []
+
+    def stop_on_third(fraction: float) -> None:
+        calls.append(fraction)
+        if len(calls) == 3:
+            raise StopError("enough")
+
+    with pytest.raises(StopError, match="enough"):
+        formats.load(scene, progress=stop_on_third)
+    assert len(calls) == 3  # nothing ran on after it
+
+
+def test_progress_is_ignored_by_formats_that_do_not_report_it(tmp_path: Path) -> None:
+    from curveview import formats
+    from curveview.demo import demo_document
+
+    path = tmp_path / "demo.anim"
+    formats.save(demo_document(), path)
+    assert not formats.reader_reports_progress(formats.spec_for(path))
+    assert formats.reader_reports_progress(formats.spec_for(tmp_path / "x.ma"))
+    fractions: list[float] = []
+    assert len(formats.load(path, progress=fractions.append).curves) == 2
+    assert fractions == []

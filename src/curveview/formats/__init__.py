@@ -92,12 +92,45 @@ def _reader(spec: FormatSpec) -> Callable[..., Document]:
     return module.read
 
 
+#: Called now and then by a long read with the fraction done (0 to 1); an exception it
+#: raises stops the read and reaches the caller of :func:`load` as it is.
+Progress = Callable[[float], None]
+
+
+class _StoppedByProgressError(Exception):
+    """What a progress callback raised, carried past the readers' own error handling."""
+
+    def __init__(self, error: BaseException) -> None:
+        super().__init__(error)
+        self.error = error
+
+
+def _guarded(progress: Progress) -> Progress:
+    def report(fraction: float) -> None:
+        try:
+            progress(fraction)
+        except BaseException as error:
+            raise _StoppedByProgressError(error) from error
+
+    return report
+
+
 def reader_takes_fps(spec: FormatSpec) -> bool:
     """Whether the format's reader takes an ``fps`` (formats that store no frame rate)."""
     return "fps" in inspect.signature(_reader(spec)).parameters
 
 
-def load(path: str | Path, format: str | None = None, fps: float | None = None) -> Document:
+def reader_reports_progress(spec: FormatSpec) -> bool:
+    """Whether the format's reader takes a ``progress`` callback (the formats of big files)."""
+    return "progress" in inspect.signature(_reader(spec)).parameters
+
+
+def load(
+    path: str | Path,
+    format: str | None = None,
+    fps: float | None = None,
+    progress: Progress | None = None,
+) -> Document:
     """Read a file into a :class:`Document`.
 
     Parameters
@@ -109,6 +142,11 @@ def load(path: str | Path, format: str | None = None, fps: float | None = None) 
     fps
         Frame rate for formats that store none (bare ``.chn``, glTF); ignored by
         formats that store their own.
+    progress
+        Called now and then with the fraction read, by the formats whose files
+        get big (:func:`reader_reports_progress`; Maya ASCII); ignored by the
+        others.  An exception it raises stops the read and is raised from here
+        unchanged (a way to cancel).
 
     Raises
     ------
@@ -127,10 +165,15 @@ def load(path: str | Path, format: str | None = None, fps: float | None = None) 
         raise FormatError(
             file, f"{spec.description} needs a package that is not installed: {error}"
         ) from error
+    options: dict[str, object] = {}
+    if fps is not None and reader_takes_fps(spec):
+        options["fps"] = fps
+    if progress is not None and reader_reports_progress(spec):
+        options["progress"] = _guarded(progress)
     try:
-        document = (
-            reader(file, fps=fps) if fps is not None and reader_takes_fps(spec) else reader(file)
-        )
+        document = reader(file, **options)
+    except _StoppedByProgressError as stopped:
+        raise stopped.error from None
     except FormatError:
         raise
     except (

@@ -35,7 +35,7 @@ import contextlib
 import gc
 import math
 import re
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
@@ -402,8 +402,13 @@ def core_key_arrays(arrays: KeyArrays, index: slice | None = None) -> CoreKeyArr
     )
 
 
-def curves_from_arrays(arrays: KeyArrays) -> list[MayaCurve]:
+def curves_from_arrays(
+    arrays: KeyArrays, progress: Callable[[float], None] | None = None
+) -> list[MayaCurve]:
     """Build the :class:`~curveview.maya.MayaCurve` of every curve in ``arrays``.
+
+    ``progress`` (as in :func:`read`) is given the fraction from
+    :data:`_PROGRESS_ARRAYS_DONE` to 1 as the curves are built.
 
     The whole file's keys are validated with numpy once
     (:meth:`~curveview.maya.KeyArrays.validate`); each curve then holds a slice of
@@ -449,8 +454,12 @@ def curves_from_arrays(arrays: KeyArrays) -> list[MayaCurve]:
     everything = core_key_arrays(arrays)
     columns = [getattr(everything, f.name) for f in fields(CoreKeyArrays)]
     curves: list[MayaCurve] = []
+    if progress is not None:
+        progress(_PROGRESS_ARRAYS_DONE)
     with paused_gc():
         for i in range(count):
+            if progress is not None and i % _PROGRESS_EVERY == 0 and i:
+                progress(_PROGRESS_ARRAYS_DONE + (1.0 - _PROGRESS_ARRAYS_DONE) * i / count)
             part = slice(offsets[i], offsets[i + 1])
             curves.append(
                 MayaCurve.from_arrays(
@@ -525,13 +534,16 @@ class _Units:
 # -- reading -------------------------------------------------------------------------
 
 
-def read(path: Path) -> Document:
+def read(path: Path, progress: Callable[[float], None] | None = None) -> Document:
     """Read the animCurve nodes of a Maya ASCII scene.
 
     Parameters
     ----------
     path
         A ``.ma`` file.
+    progress
+        Called now and then with the fraction read (0 to 1, rising; about 170
+        times for a 100 MB scene, at most 0.6 s apart); what it raises stops the read.
 
     Returns
     -------
@@ -546,16 +558,20 @@ def read(path: Path) -> Document:
         For an empty, binary, truncated or malformed file, with its line and what
         was expected.
     """
-    arrays, document = read_arrays(path)
+    arrays, document = read_arrays(path, progress)
     try:
-        document.curves = list(curves_from_arrays(arrays))
+        document.curves = list(curves_from_arrays(arrays, progress))
     except ValueError as error:  # pragma: no cover - read_arrays checks all of this
         raise FormatError(path, str(error)) from error
     return document
 
 
-def read_arrays(path: Path) -> tuple[KeyArrays, Document]:
+def read_arrays(
+    path: Path, progress: Callable[[float], None] | None = None
+) -> tuple[KeyArrays, Document]:
     """Parse a ``.ma`` file into file-wide key arrays, without building key objects.
+
+    ``progress`` is called as in :func:`read`, up to :data:`_PROGRESS_ARRAYS_DONE`.
 
     Returns
     -------
@@ -572,12 +588,24 @@ def read_arrays(path: Path) -> tuple[KeyArrays, Document]:
     binary = "this is a Maya binary scene (IFF 'FOR4'/'FOR8'), expected Maya ASCII"
     data = read_source(path, "a Maya ASCII scene", {b"FOR4": binary, b"FOR8": binary})
     with paused_gc():
-        return _Reader(Source(path, data)).run()
+        return _Reader(Source(path, data), progress).run()
+
+
+#: Where the read stands (the fraction given to ``progress``) at the end of each stage,
+#: in proportion to their times on a 100 MB scene: reading the file and scanning its
+#: statements 18 %, converting the numbers 52 %, assembling the arrays 16 %, building
+#: the curves 14 %.
+_PROGRESS_SCANNED = 0.18
+_PROGRESS_NUMBERS_DONE = 0.70
+_PROGRESS_ARRAYS_DONE = 0.86
+#: Nodes (scan) and curves (build) between two calls of ``progress``.
+_PROGRESS_EVERY = 256
 
 
 class _Reader:
-    def __init__(self, source: Source):
+    def __init__(self, source: Source, progress: Callable[[float], None] | None = None):
         self.src = source
+        self.progress = progress
         self.units = _Units()
         self.nodes: dict[str, _Node] = {}
         self.order: list[_Node] = []
@@ -821,6 +849,8 @@ class _Reader:
         node = _Node(name=name, node_type=node_type, stmt=stmt)
         self.nodes[name] = node
         self.order.append(node)
+        if self.progress is not None and len(self.order) % _PROGRESS_EVERY == 0:
+            self.progress(_PROGRESS_SCANNED * stmt / max(len(self.src.data), 1))
         return node
 
     def _current_unit(self, stmt: int, start: int, end: int) -> None:
@@ -964,8 +994,12 @@ class _Reader:
         data = self.src.data
         counts = [p.numbers for p in pieces]
         lengths = [p.end - p.start for p in pieces]
+        progress, done, total = self.progress, 0, max(sum(lengths), 1)
         i = 0
         while i < len(pieces):
+            if progress is not None:
+                share = _PROGRESS_NUMBERS_DONE - _PROGRESS_SCANNED
+                progress(_PROGRESS_SCANNED + share * done / total)
             j, size = i, 0
             while j < len(pieces) and (size < _BATCH_BYTES or j == i):
                 size += lengths[j]
@@ -996,7 +1030,10 @@ class _Reader:
                 _scatter_pieces(batch, numbers, arrays)
             else:
                 _scatter_batch(batch, batch_counts, numbers, arrays)
+            done += size
             i = j
+        if progress is not None:
+            progress(_PROGRESS_NUMBERS_DONE)
 
     def _locate_number_error(self, batch: list[_Piece]) -> None:
         data = self.src.data
