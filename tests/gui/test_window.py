@@ -631,6 +631,65 @@ def test_cancelling_an_open_keeps_the_document(
     assert window.model.state() is state and window.path is None  # the late result is dropped
 
 
+def test_a_read_that_reports_progress_shows_it_and_cancel_stops_it(
+    window: MainWindow, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The dialog's bar follows formats.load's progress; Cancel makes the next report stop the read."""
+    import threading
+    import time
+
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QProgressDialog, QPushButton
+
+    from curveview.gui import background
+    from curveview.gui import window as window_module
+
+    monkeypatch.setattr(background, "PROGRESS_DELAY_MS", 50)
+    path = tmp_path / "big.ma"
+    path.write_text("// stands in for a big scene\n", encoding="utf-8")
+    shown: list[tuple[str, int, int]] = []
+    stopped = threading.Event()
+
+    def reading(file, progress=None, **kwargs):  # type: ignore[no-untyped-def]
+        assert progress is not None, "the window asks for progress"
+        deadline = time.monotonic() + 10.0
+        try:
+            for fraction in (0.25, 0.5, 0.75, 0.9, 0.95, 0.99):
+                progress(fraction)
+                while time.monotonic() < deadline and not any(
+                    f"{fraction:.0%}" in label for label, _, _ in shown
+                ):
+                    time.sleep(0.01)  # until the dialog has shown this fraction
+                    progress(fraction)
+        except background.CancelledError:
+            stopped.set()
+            raise
+        raise AssertionError("the read was never cancelled")
+
+    monkeypatch.setattr(window_module.formats, "load", reading)
+
+    def watch() -> None:
+        dialogs = [d for d in window.findChildren(QProgressDialog) if d.isVisible()]
+        if dialogs:
+            dialog = dialogs[0]
+            shown.append((dialog.labelText(), dialog.value(), dialog.maximum()))
+            if "75%" in dialog.labelText():
+                dialog.findChild(QPushButton).click()
+                return
+        QTimer.singleShot(10, watch)
+
+    QTimer.singleShot(10, watch)
+    state = window.model.state()
+    assert not window.open_path(path)
+    assert window.model.state() is state
+    assert stopped.wait(5.0)  # the read itself stopped, at its next report
+    labels = [label for label, _, _ in shown]
+    assert any("big.ma" in label and "25%" in label for label in labels)
+    assert any("50%" in label for label in labels)
+    bars = {(value, maximum) for label, value, maximum in shown if "50%" in label}
+    assert (500, 1000) in bars  # the bar at half
+
+
 def test_the_window_stays_open_while_a_file_is_read(
     window: MainWindow, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -3,8 +3,9 @@
 A 100 MB ``.ma`` takes 5-7 s to read.  Run on the event loop, it froze the
 window (no repaint, no way out).  :func:`run_with_progress` runs the work in a
 thread and spins the event loop until it is done: the window repaints, and
-after :data:`PROGRESS_DELAY_MS` a window-modal dialog names the file, counts
-the seconds and (for reads) offers Cancel.  The dialog blocks input to the
+after :data:`PROGRESS_DELAY_MS` a window-modal dialog names the file, shows
+how far the read has gone (for formats that report it), counts the seconds and
+(for reads) offers Cancel, which also stops a read that reports its progress.  The dialog blocks input to the
 window, so nothing can edit the document meanwhile.
 
 The readers and writers are Qt-free and touch nothing of the window, so they
@@ -40,9 +41,12 @@ class CancelledError(Exception):
 
 
 def run_with_progress(
-    parent: QWidget, label: str, work: Callable[[], T], cancellable: bool = True
+    parent: QWidget,
+    label: str,
+    work: Callable[[Callable[[float], None]], T],
+    cancellable: bool = True,
 ) -> T:
-    """Run ``work()`` in a thread while the event loop runs; return its result or raise its exception.
+    """Run ``work(report)`` in a thread while the event loop runs; return its result or raise its exception.
 
     Parameters
     ----------
@@ -51,7 +55,11 @@ def run_with_progress(
     label
         What the dialog says, e.g. ``"Opening big_scene.ma (98.7 MB)…"``.
     work
-        The function to run.  It must not touch Qt objects.
+        The function to run.  It must not touch Qt objects.  It is given
+        ``report(fraction)``: called with the fraction done (0 to 1), it moves
+        the dialog's bar (without it the bar only shows that work goes on), and
+        once the user has cancelled it raises :class:`CancelledError`, which
+        stops work that reports (``formats.load``'s ``progress``).
     cancellable
         Whether the dialog has a Cancel button.  A write is not: the thread
         cannot be stopped, and it would still replace the file.
@@ -63,10 +71,17 @@ def run_with_progress(
     """
     outcome: dict[str, object] = {}
     done = threading.Event()
+    cancelled = threading.Event()
+    fraction: list[float] = []  # the last fraction reported (a list: shared with the thread)
+
+    def report(value: float) -> None:
+        if cancelled.is_set():
+            raise CancelledError(label)
+        fraction[:] = [min(max(float(value), 0.0), 1.0)]
 
     def run() -> None:
         try:
-            outcome["value"] = work()
+            outcome["value"] = work(report)
         except BaseException as error:  # handed to the caller on the event loop's thread
             outcome["error"] = error
         finally:
@@ -83,7 +98,10 @@ def run_with_progress(
     try:
         thread.start()
         done.wait(PROGRESS_DELAY_MS / 1000.0 / 4)  # most files are done before any event runs
-        if not done.is_set() and not _wait_with_dialog(parent, label, done, started, cancellable):
+        if not done.is_set() and not _wait_with_dialog(
+            parent, label, done, started, cancellable, fraction
+        ):
+            cancelled.set()  # work that reports stops at its next report
             raise CancelledError(label)
     finally:
         sys.setswitchinterval(switch)
@@ -93,7 +111,12 @@ def run_with_progress(
 
 
 def _wait_with_dialog(
-    parent: QWidget, label: str, done: threading.Event, started: float, cancellable: bool
+    parent: QWidget,
+    label: str,
+    done: threading.Event,
+    started: float,
+    cancellable: bool,
+    fraction: list[float],
 ) -> bool:
     """Spin a local event loop until ``done`` is set (True) or the dialog is cancelled (False)."""
     loop = QEventLoop()
@@ -122,7 +145,13 @@ def _wait_with_dialog(
         if done.is_set():
             loop.quit()
         elif elapsed * 1000.0 >= PROGRESS_DELAY_MS:
-            dialog.setLabelText(f"{label}\n{elapsed:.0f} s")
+            if fraction:
+                if dialog.maximum() == 0:
+                    dialog.setRange(0, 1000)
+                dialog.setValue(round(fraction[0] * 1000))
+                dialog.setLabelText(f"{label}\n{fraction[0]:.0%} · {elapsed:.0f} s")
+            else:
+                dialog.setLabelText(f"{label}\n{elapsed:.0f} s")
             if not dialog.isVisible():
                 dialog.show()
 

@@ -461,7 +461,9 @@ class MainWindow(QMainWindow):
         try:
             with self._busy(f"Opening {file.name}…"):
                 document = run_with_progress(
-                    self, f"Opening {file.name}{_size_text(file)}…", lambda: formats.load(file)
+                    self,
+                    f"Opening {file.name}{_size_text(file)}…",
+                    lambda report: formats.load(file, progress=report),
                 )
         except CancelledError:
             self.status(f"Opening {file.name} cancelled; nothing changed")
@@ -575,7 +577,7 @@ class MainWindow(QMainWindow):
                 run_with_progress(
                     self,
                     f"Saving {file.name}…",
-                    lambda: formats.save(document, file),
+                    lambda report: formats.save(document, file),
                     cancellable=False,
                 )
         except FormatError as error:
