@@ -369,6 +369,88 @@ def test_a_vertical_maya_tangent_on_a_houdini_channel(qapp) -> None:  # type: ig
     assert m.state().maya_in_angle[2] == pytest.approx(-90.0, abs=1e-6)
 
 
+@pytest.mark.parametrize("package", [MAYA, HOUDINI])
+def test_a_smooth_handle_drag_that_cannot_convert_is_refused(qapp, package: str) -> None:  # type: ignore[no-untyped-def]
+    """Found by test_model_fuzz: a non-weighted curve whose last key is at frame 1e308.
+
+    A steep out-handle on the key before it gives that segment a Houdini accel
+    of (L/3)·sqrt(1+S²) = inf.  The plain drag was refused; the smooth one
+    (``unify``: both sides turned) let a ValueError out of the mouse handler.
+    """
+    curve = cv.MayaCurve(
+        [cv.MayaKey(1 + 6 * i, float(i % 3), "auto", "auto") for i in range(6)],
+        fps=24.0,
+        weighted=False,
+        name="nonweighted",
+    )
+    m = EditorModel()
+    m.set_document(Document(curves=[curve], fps=24.0, format="test"))
+    m.set_number(5, "frame", "1e308")
+    assert m.state().frames[5] == 1e308
+    before = m.state()
+    messages: list[str] = []
+    m.message.connect(messages.append)
+    dy = 1.0 if package == MAYA else 1e12  # straight up in frames, or a slope of 2.4e13 / s
+    dx = 0.0 if package == MAYA else 1.0
+    for unify in (False, True):
+        assert not m.set_handle(package, 4, "out", dx, dy, unify=unify)
+        assert m.state() is before
+    assert len(messages) == 2 and all(
+        msg.startswith("Refused:") and "accel must be finite" in msg for msg in messages
+    ), messages
+
+
+def test_a_smooth_maya_handle_drag_on_a_houdini_channel_that_cannot_convert_is_refused(
+    qapp,
+) -> None:  # type: ignore[no-untyped-def]
+    """Found by test_model_fuzz: a Houdini key at value 1e308, its in-handle dragged in the Maya plot.
+
+    Turning the out side to the same direction (``unify``) gives the segment
+    after the key an infinite Maya weight, so an infinite Houdini accel: the
+    second tangent's ValueError escaped the mouse handler.
+    """
+    keys = [
+        HoudiniKey(1, 0.0, 0.0, 12.0, 0.2, 0.2, function="bezier()"),
+        HoudiniKey(10, 5.0, 3.0, -2.0, None, None, function="ease()"),
+        HoudiniKey(20, 1.0, function="linear()"),
+        HoudiniKey(30, 2.0, function="constant()"),
+        HoudiniKey(40, -1.0),
+    ]
+    m = EditorModel()
+    m.set_document(Document(curves=[HoudiniChannel(keys, name="c")], fps=24.0, format="test"))
+    m.set_number(2, "value", "1e308")
+    before = m.state()
+    messages: list[str] = []
+    m.message.connect(messages.append)
+    assert not m.set_handle(MAYA, 2, "in", 0.0, 0.0, unify=True)
+    assert m.state() is before
+    assert messages and messages[-1].startswith("Refused:") and "must be finite" in messages[-1]
+
+
+def test_a_key_inserted_where_the_slope_overflows_is_refused(qapp) -> None:  # type: ignore[no-untyped-def]
+    """Found by test_model_fuzz: a linear() segment rising to 1e308 in 9 frames.
+
+    Its slope, 1.1e307 per frame, is finite, but times 24 fps (a Houdini slope
+    is per second) it is not: the insertion let a ValueError out instead of
+    refusing.
+    """
+    keys = [
+        HoudiniKey(1, 0.0, function="bezier()"),
+        HoudiniKey(10, 0.0, function="linear()"),
+        HoudiniKey(20, 1.0),
+    ]
+    m = EditorModel()
+    m.set_document(Document(curves=[HoudiniChannel(keys, name="c")], fps=24.0, format="test"))
+    m.set_number(1, "value", "1e308")
+    before = m.state()
+    messages: list[str] = []
+    m.message.connect(messages.append)
+    assert m.insert_key(11.0, MAYA) is None
+    assert m.state() is before
+    assert messages and messages[-1].startswith("Refused: no key can be inserted at frame 11")
+    assert m.insert_key(-5.0, MAYA) == 0  # before the keys (held: slope 0) it inserts
+
+
 @pytest.mark.parametrize(
     ("field", "text"),
     [

@@ -348,7 +348,11 @@ class EditorModel(QObject):
 
     def move_keys(self, origins: dict[int, Any], dframe: float, dvalue: float) -> bool:
         """Move keys (given as their source keys at the start of the drag) by a frame and value delta."""
-        changes = {i: moved_key(key, dframe, dvalue) for i, key in origins.items()}
+        try:
+            changes = {i: moved_key(key, dframe, dvalue) for i, key in origins.items()}
+        except ValueError as error:  # moved past the float range
+            self.message.emit(f"Refused: {error}")
+            return False
         return self.edit_keys(
             changes, "Move key" if len(changes) == 1 else f"Move {len(changes)} keys"
         )
@@ -366,36 +370,11 @@ class EditorModel(QObject):
         state = self.state()
         if state is None:
             return False
-        sign = 1.0 if side == "out" else -1.0
-        tx, ty = sign * dx_frames, sign * dy  # the tangent direction, towards increasing time
-        if tx <= 0.0:
-            tx = 0.0
-        other = "in" if side == "out" else "out"
-        if package == MAYA:
-            angle = (
-                math.degrees(math.atan2(ty, tx))
-                if (tx or ty)
-                else float(getattr(state, f"maya_{side}_angle")[index])
-            )
-            weight = math.hypot(tx, ty)
-            key = source_key_with_maya_tangent(
-                state, index, side, angle, weight if state.maya.weighted else None
-            )
-            if unify:
-                staged = _with_source_key(state, index, key)
-                key = source_key_with_maya_tangent(staged, index, other, angle, None)
-        else:
-            fps = state.fps
-            seconds = max(tx / fps, 1e-9)
-            slope = ty / seconds
-            accel = math.hypot(seconds, ty)
-            if state.kind == MAYA and not state.maya.weighted:
-                key = source_key_with_houdini_tangent(state, index, side, slope, None)
-            else:
-                key = source_key_with_houdini_tangent(state, index, side, slope, accel)
-            if unify:
-                staged = _with_source_key(state, index, key)
-                key = source_key_with_houdini_tangent(staged, index, other, slope, None)
+        try:
+            key = _handle_key(state, package, index, side, dx_frames, dy, unify)
+        except ValueError as error:  # a tangent the other package cannot hold (e.g. inf accel)
+            self.message.emit(f"Refused: {error}")
+            return False
         return self.edit_keys({index: key}, f"Drag {side}-handle")
 
     def set_number(self, row: int, field: str, text: Any) -> None:
@@ -645,29 +624,33 @@ class EditorModel(QObject):
             return None
         if not math.isfinite(slope_frames):
             slope_frames = 0.0
-        if state.kind == MAYA:
-            angle = math.degrees(math.atan(slope_frames))
-            inside = 0 < index < n
-            kind = int(state.maya_kinds[index - 1]) if inside else -1
-            if kind == SPAN_LINEAR:
-                key = MayaKey(frame, value, "linear", "linear")
-            elif kind in (SPAN_STEP, SPAN_STEPNEXT):
-                t = state.maya.keys[index - 1].out_type
-                key = MayaKey(frame, value, t, t)
-            elif inside:
-                key = MayaKey(frame, value, "fixed", "fixed", in_angle=angle, out_angle=angle)
+        try:
+            if state.kind == MAYA:
+                angle = math.degrees(math.atan(slope_frames))
+                inside = 0 < index < n
+                kind = int(state.maya_kinds[index - 1]) if inside else -1
+                if kind == SPAN_LINEAR:
+                    key = MayaKey(frame, value, "linear", "linear")
+                elif kind in (SPAN_STEP, SPAN_STEPNEXT):
+                    t = state.maya.keys[index - 1].out_type
+                    key = MayaKey(frame, value, t, t)
+                elif inside:
+                    key = MayaKey(frame, value, "fixed", "fixed", in_angle=angle, out_angle=angle)
+                else:
+                    key = MayaKey(frame, value, "auto", "auto")
+                keys = list(state.maya.keys)
+                keys.insert(index, key)
+                source: Curve = state.maya.replace(keys=tuple(keys))
             else:
-                key = MayaKey(frame, value, "auto", "auto")
-            keys = list(state.maya.keys)
-            keys.insert(index, key)
-            source: Curve = state.maya.replace(keys=tuple(keys))
-        else:
-            slope = slope_frames * state.fps
-            function = state.houdini.keys[index - 1].function if 0 < index < n else "bezier()"
-            hkey = HoudiniKey(frame, value, in_slope=slope, out_slope=slope, function=function)
-            keys_h = list(state.houdini.keys)
-            keys_h.insert(index, hkey)
-            source = state.houdini.replace(keys=tuple(keys_h))
+                slope = slope_frames * state.fps
+                function = state.houdini.keys[index - 1].function if 0 < index < n else "bezier()"
+                hkey = HoudiniKey(frame, value, in_slope=slope, out_slope=slope, function=function)
+                keys_h = list(state.houdini.keys)
+                keys_h.insert(index, hkey)
+                source = state.houdini.replace(keys=tuple(keys_h))
+        except ValueError as error:  # e.g. a slope past the float range times the frame rate
+            self.message.emit(f"Refused: no key can be inserted at frame {frame:g}: {error}")
+            return None
         if self.edit_source(source, f"Insert key at frame {frame:g}", selection=frozenset({index})):
             return index
         return None
@@ -717,9 +700,41 @@ class EditorModel(QObject):
         return True
 
 
-def _with_source_key(state: CurveState, index: int, key: Any) -> CurveState:
-    new, _ = state.with_source_keys(index, [key])
-    return new
+def _handle_key(
+    state: CurveState, package: str, index: int, side: str, dx_frames: float, dy: float, unify: bool
+) -> Any:
+    """The source key after :meth:`EditorModel.set_handle`'s drag (raises ValueError if it cannot be a key)."""
+    sign = 1.0 if side == "out" else -1.0
+    tx, ty = sign * dx_frames, sign * dy  # the tangent direction, towards increasing time
+    if tx <= 0.0:
+        tx = 0.0
+    other = "in" if side == "out" else "out"
+    if package == MAYA:
+        angle = (
+            math.degrees(math.atan2(ty, tx))
+            if (tx or ty)
+            else float(getattr(state, f"maya_{side}_angle")[index])
+        )
+        weight = math.hypot(tx, ty)
+        key = source_key_with_maya_tangent(
+            state, index, side, angle, weight if state.maya.weighted else None
+        )
+        if unify:
+            staged = state.with_source_keys(index, [key])[0]
+            key = source_key_with_maya_tangent(staged, index, other, angle, None)
+    else:
+        fps = state.fps
+        seconds = max(tx / fps, 1e-9)
+        slope = ty / seconds
+        accel = math.hypot(seconds, ty)
+        if state.kind == MAYA and not state.maya.weighted:
+            key = source_key_with_houdini_tangent(state, index, side, slope, None)
+        else:
+            key = source_key_with_houdini_tangent(state, index, side, slope, accel)
+        if unify:
+            staged = state.with_source_keys(index, [key])[0]
+            key = source_key_with_houdini_tangent(staged, index, other, slope, None)
+    return key
 
 
 def _fixed_side(state: CurveState, row: int, side: str, key: MayaKey) -> MayaKey:
