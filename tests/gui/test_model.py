@@ -400,6 +400,17 @@ def test_a_smooth_handle_drag_that_cannot_convert_is_refused(qapp, package: str)
     ), messages
 
 
+def _channel_with_a_huge_value(keys: list[HoudiniKey], row: int) -> tuple[EditorModel, list[str]]:
+    """A model on a channel of ``keys`` with key ``row``'s value typed as 1e308, and its messages from then on."""
+    m = EditorModel()
+    m.set_document(Document(curves=[HoudiniChannel(keys, name="c")], fps=24.0, format="test"))
+    m.set_number(row, "value", "1e308")
+    assert m.state().h_values[row] == 1e308
+    messages: list[str] = []
+    m.message.connect(messages.append)
+    return m, messages
+
+
 def test_a_smooth_maya_handle_drag_on_a_houdini_channel_that_cannot_convert_is_refused(
     qapp,
 ) -> None:  # type: ignore[no-untyped-def]
@@ -409,19 +420,10 @@ def test_a_smooth_maya_handle_drag_on_a_houdini_channel_that_cannot_convert_is_r
     after the key an infinite Maya weight, so an infinite Houdini accel: the
     second tangent's ValueError escaped the mouse handler.
     """
-    keys = [
-        HoudiniKey(1, 0.0, 0.0, 12.0, 0.2, 0.2, function="bezier()"),
-        HoudiniKey(10, 5.0, 3.0, -2.0, None, None, function="ease()"),
-        HoudiniKey(20, 1.0, function="linear()"),
-        HoudiniKey(30, 2.0, function="constant()"),
-        HoudiniKey(40, -1.0),
-    ]
-    m = EditorModel()
-    m.set_document(Document(curves=[HoudiniChannel(keys, name="c")], fps=24.0, format="test"))
-    m.set_number(2, "value", "1e308")
+    from test_model_fuzz import DOCUMENTS  # the fuzz test's Houdini channel
+
+    m, messages = _channel_with_a_huge_value(list(DOCUMENTS[2].curves[0].keys), 2)
     before = m.state()
-    messages: list[str] = []
-    m.message.connect(messages.append)
     assert not m.set_handle(MAYA, 2, "in", 0.0, 0.0, unify=True)
     assert m.state() is before
     assert messages and messages[-1].startswith("Refused:") and "must be finite" in messages[-1]
@@ -439,12 +441,8 @@ def test_a_key_inserted_where_the_slope_overflows_is_refused(qapp) -> None:  # t
         HoudiniKey(10, 0.0, function="linear()"),
         HoudiniKey(20, 1.0),
     ]
-    m = EditorModel()
-    m.set_document(Document(curves=[HoudiniChannel(keys, name="c")], fps=24.0, format="test"))
-    m.set_number(1, "value", "1e308")
+    m, messages = _channel_with_a_huge_value(keys, 1)
     before = m.state()
-    messages: list[str] = []
-    m.message.connect(messages.append)
     assert m.insert_key(11.0, MAYA) is None
     assert m.state() is before
     assert messages and messages[-1].startswith("Refused: no key can be inserted at frame 11")
