@@ -429,6 +429,14 @@ def test_a_smooth_maya_handle_drag_on_a_houdini_channel_that_cannot_convert_is_r
     assert messages and messages[-1].startswith("Refused:") and "must be finite" in messages[-1]
 
 
+def test_a_key_moved_past_the_float_range_is_refused(qapp) -> None:  # type: ignore[no-untyped-def]
+    m, messages = _channel_with_a_huge_value(_houdini_model().state().houdini.keys, 1)
+    before = m.state()
+    assert not m.move_keys({1: before.source_keys[1]}, 0.0, 1e308)  # 1e308 + 1e308 = inf
+    assert m.state() is before
+    assert messages and messages[-1].startswith("Refused:") and "finite" in messages[-1]
+
+
 def test_a_key_inserted_where_the_slope_overflows_is_refused(qapp) -> None:  # type: ignore[no-untyped-def]
     """Found by test_model_fuzz: a linear() segment rising to 1e308 in 9 frames.
 
