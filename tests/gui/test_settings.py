@@ -118,6 +118,9 @@ def test_damaged_settings_fall_back_to_the_defaults_and_say_which(ini: Path) -> 
     assert options.handles == defaults.handles and options.snap_frames == defaults.snap_frames
     assert options.unify is False and options.houdini_axis == "frames"
     assert settings.last_folder == ""  # a folder that is gone is not offered
+    settings.store.setValue("files/last_folder", 7)  # not a path at all
+    assert settings.last_folder == "" and settings.last_folder == ""
+    assert sum("files/last_folder = 7" in p for p in settings.problems) == 1  # said once
     problems = "\n".join(settings.problems)
     assert "view/handles = 'sideways'" in problems and "view/snap_frames = 'maybe'" in problems
     assert "view/unify" not in problems and str(ini) in problems

@@ -147,7 +147,9 @@ class Settings:
         return settings
 
     def _bad(self, key: str, value: Any, instead: str) -> None:
-        self.problems.append(f"settings {self.origin}: {key} = {value!r} is not valid; {instead}")
+        problem = f"settings {self.origin}: {key} = {value!r} is not valid; {instead}"
+        if problem not in self.problems:  # last_folder is read at every dialog
+            self.problems.append(problem)
 
     def sync(self) -> str | None:
         """Write the values out; returns a message if the file could not be written."""
