@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+import itertools
 import math
 
 import numpy as np
@@ -9,7 +11,7 @@ import pytest
 
 pytest.importorskip("PySide6.QtWidgets")
 
-from curveview.gui.items import Markers, PixelCurve, decimate
+from curveview.gui.items import DASH_CELL, Markers, PixelCurve, dash_pieces, decimate
 
 
 def reference_decimate(px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -188,3 +190,94 @@ def test_a_two_pixel_line_looks_the_same_on_a_high_density_screen(dpr: float) ->
     # 1.1 px, the core of many rows only partly covered.
     assert 1.55 <= float(np.median(ink)) <= 1.9, np.median(ink)
     assert len(cores) > 20 and min(cores) >= 200, sorted(cores)[:5]  # 222 at 1x
+
+
+def _steep_with_a_gap(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Sparse, steep in places (long dashes across few columns), a NaN gap and a vertical step."""
+    x = np.sort(np.concatenate([np.linspace(0.0, 75.0, 160), [40.0, 40.0]]))
+    y = 30.0 + 25.0 * np.tanh((x - 20.0) / 2.0) + 0.3 * x
+    y[np.searchsorted(x, 40.0) :] -= 15.0  # a step at frame 40 (two samples there)
+    y[(x > 55.0) & (x < 58.0)] = np.nan
+    return x, y
+
+
+@pytest.mark.parametrize("make", [_evenly_dense, _dense_in_one_place, _steep_with_a_gap])
+@pytest.mark.parametrize("origin", [10.0, 10.4])
+def test_a_partial_repaint_of_a_dashed_line_draws_what_a_full_paint_draws(
+    qapp, make, origin
+) -> None:  # type: ignore[no-untyped-def]
+    """The other package's dashed overlay: any exposed rect gets the dashes of the whole line.
+
+    The rects start and end inside dash cells and across their boundaries
+    (device x = origin + 80 k, the view's x = 0 being at ``origin``; off a
+    whole pixel, a decimation column straddles each boundary).
+    """
+    x, y = make(np.random.default_rng(7))
+    curve = PixelCurve("#56b4e9", width=1, dash=True)
+    curve.setData(x, y, update=False)
+    paint = functools.partial(_paint_item, curve, shift=(origin, 190.0))
+    full = paint(None)
+    rects = (
+        (140.0, 0.0, 6.0, 200.0),
+        (85.0, 20.0, 12.0, 120.0),
+        (130.0, 0.0, 40.0, 200.0),
+        (20.0, 0.0, 3.0, 200.0),
+        (236.0, 0.0, 90.0, 200.0),
+        (0.0, 60.0, 320.0, 30.0),
+    )
+    for exposed in rects:
+        assert paint(exposed) == _clipped(full, exposed), exposed
+    assert paint(rects[0]) != _clipped(full, rects[3])  # the rects hold different dashes
+
+
+@pytest.mark.parametrize("origin", [0.0, 10.4, -333.3])
+def test_dash_pieces_start_at_each_cell_boundary_whatever_the_slice(origin: float) -> None:
+    """Each piece runs from the last sample before a cell boundary to the last before the next
+    (or the line's ends), and any slice of the line has the pieces the whole line has there."""
+    rng = np.random.default_rng(1)
+    px = np.sort(rng.uniform(-50.0, 700.0, 400))
+    px[300:] = np.sort(rng.uniform(px[299] + 200.0, 1400.0, 100))  # a segment across cells
+    py = rng.uniform(0.0, 300.0, px.size)
+    ranges, strokes = dash_pieces(px, py, origin, steps=False)
+    assert strokes == []
+    cell = np.floor((px - origin) / DASH_CELL)
+    assert ranges[0][0] == 0 and ranges[-1][1] == px.size - 1
+    for (_, b), (c, _) in itertools.pairwise(ranges):
+        assert b == c  # consecutive pieces share a sample
+        assert cell[b + 1] > cell[b]  # and the segment after it crosses a boundary
+    for a, b in ranges:
+        assert b > a and cell[a + 1] == cell[b]  # after its first sample, a piece is one cell
+    assert len(ranges) == np.count_nonzero(np.diff(cell)) + 1
+    for i0, i1 in ((0, 57), (13, 220), (150, 151 + 90), (290, 400), (299, 302)):
+        part, _ = dash_pieces(px[i0:i1], py[i0:i1], origin, steps=False)
+        part_shifted = {(a + i0, b + i0) for a, b in part}
+        inside = [(a, b) for a, b in ranges if a >= i0 and b <= i1 - 1]
+        assert set(inside) <= part_shifted, (i0, i1)
+
+
+def test_a_spike_up_and_down_is_dashed_from_the_top_both_ways() -> None:
+    """A stepnext key's spike: the up and the down stroke are drawn on their own, downwards
+    from the same top point, so their dashes coincide instead of filling each other's gaps."""
+    px = np.array([100.0, 149.9999, 150.0, 150.0001, 200.0])
+    py = np.array([200.0, 200.0, 40.0, 250.0, 250.0])
+    ranges, strokes = dash_pieces(px, py, 0.0)
+    assert strokes == [1, 2]  # the segments up to the spike's top and down from it
+    # The flat parts either side are pieces, cut again where the line crosses x = 160.
+    assert ranges == [(0, 1), (3, 4)]
+    # Without the steps rule (a decimated line's columns) the spike is in its piece.
+    assert dash_pieces(px, py, 0.0, steps=False) == ([(0, 3), (3, 4)], [])
+
+
+def test_a_dashed_line_draws_a_spike_s_two_strokes_alike(qapp) -> None:  # type: ignore[no-untyped-def]
+    """The overlay's spike (up and back down on one column) shows gaps, as a dashed line should."""
+    x = np.array([0.0, 19.99999, 20.0, 20.00001, 40.0])
+    y = np.array([10.0, 10.0, 55.0, 5.0, 5.0])
+    curve = PixelCurve("#ffffff", width=1, dash=True)
+    curve.setData(x, y, update=False)
+    image = np.frombuffer(_paint_curve(curve, None), np.uint8).reshape(200, 320, 4)
+    column = image[:, 90, 3].astype(int)  # x = 20 frames -> 10 + 4 * 20 device px (and its
+    column = np.maximum(column, image[:, 89, 3])  # antialiased neighbour)
+    rows = np.flatnonzero(column)
+    span = column[rows[0] : rows[-1] + 1]
+    assert rows[-1] - rows[0] > 120  # the spike: 50 units * 3 px
+    assert np.count_nonzero(span < 40) > 30, "the spike's strokes must leave the dash gaps open"

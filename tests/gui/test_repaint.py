@@ -8,10 +8,9 @@ same, pixel for pixel.  A control run shrinks the repainted rectangles on
 purpose and must show stale pixels, which proves the comparison reads what
 the partial repaints left rather than a fresh rendering.
 
-The other package's dashed overlay is hidden during the drag: its dash
-pattern starts where a repaint starts drawing, so its dashes may shift by a
-few pixels until edits pause; then both plots repaint whole, which the last
-test checks with the overlay shown.
+The other package's dashed overlay is shown throughout: its dash pattern
+restarts at fixed screen columns (``items.dash_pieces``), so a repaint that
+starts drawing anywhere draws the dashes a full paint draws.
 """
 
 from __future__ import annotations
@@ -100,9 +99,8 @@ def long_curve_window(window: MainWindow) -> MainWindow:
     window.load_document(cv.Document(curves=[_curve()], fps=24.0, format="test"), None)
     QApplication.processEvents()
     window.model.flush()
-    for plot in (window.maya_plot, window.houdini_plot):
-        plot.overlay.setVisible(False)
     QApplication.processEvents()
+    assert window.maya_plot.overlay.isVisible() and window.houdini_plot.overlay.isVisible()
     return window
 
 
@@ -154,8 +152,6 @@ def test_a_drag_on_a_dense_curve_leaves_what_a_full_repaint_draws(window: MainWi
     window.load_document(cv.Document(curves=[curve], fps=24.0, format="test"), None)
     QApplication.processEvents()
     window.model.flush()
-    for plot in (window.maya_plot, window.houdini_plot):
-        plot.overlay.setVisible(False)
     window.frame_all()
     QApplication.processEvents()
     line = window.strip.line
@@ -169,25 +165,20 @@ def test_a_drag_on_a_dense_curve_leaves_what_a_full_repaint_draws(window: MainWi
 
 
 @pytest.mark.parametrize("package", ["maya", "houdini"])
-def test_once_edits_pause_the_dashed_overlay_is_whole_again(
-    window: MainWindow, package: str
+@pytest.mark.parametrize("zoomed", [False, True])
+def test_the_dashed_overlay_mid_drag_is_what_a_full_repaint_draws(
+    window: MainWindow, package: str, zoomed: bool
 ) -> None:
-    """After a drag, the plots equal a full repaint with the other package's dashed overlay shown.
-
-    A steep curve (tangents up to 85 degrees), so the overlay shows beside
-    the curve where the two are drawn at different widths.
-    """
+    """A steep curve (tangents up to 85 degrees): the other package's dashed overlay shows
+    beside the curve, where the two are drawn at different widths."""
     curve = long_curve(400, seed=5, auto_every=4, max_angle=85.0, name="steep")
     window.load_document(cv.Document(curves=[curve], fps=24.0, format="test"), None)
     QApplication.processEvents()
     window.model.flush()
-    window.frame_all()
+    if zoomed:
+        window.frame_range(float(curve.keys[188].frame), float(curve.keys[218].frame))
+    else:
+        window.frame_all()
     QApplication.processEvents()
-    assert window.maya_plot.overlay.isVisible() and window.houdini_plot.overlay.isVisible()
     plot = window.maya_plot if package == "maya" else window.houdini_plot
-    before = window.model.state()
-    _stale_pixels_mid_drag(window, plot, 203)  # the drag, released
-    assert window.model.state() is not before
-    window.model.flush()  # what the 150 ms pause after the last edit does
-    QApplication.processEvents()
-    assert _stale_pixels(window) == {"maya": 0, "houdini": 0, "strip": 0}
+    assert _stale_pixels_mid_drag(window, plot, 203) == {"maya": 0, "houdini": 0, "strip": 0}

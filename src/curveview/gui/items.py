@@ -234,6 +234,8 @@ class PixelCurve(_ViewItem):
             # A margin of a few device pixels keeps the decimation bins at the edge whole.
             margin = 3.0 / max(abs(tr.m11()), 1e-300)
             left, right = rect.left() - margin, rect.right() + margin
+            if self._dash and not self._pairs:
+                left, right = _from_dash_cell_start(tr, left, right)
             if not self._pairs:
                 i0 = max(int(x.searchsorted(left, side="left")) - 1, 0)
                 i1 = min(int(x.searchsorted(right, side="right")) + 1, x.size)
@@ -249,11 +251,19 @@ class PixelCurve(_ViewItem):
                     return
         offsets = pass_offsets(self._width, p.device().devicePixelRatioF())
         decimated = not self._pairs and self._decimated(tr)
-        if not self._pairs and not decimated and self._paint_sparse(p, tr, x, y, offsets):
+        if (
+            not self._pairs
+            and not self._dash
+            and not decimated
+            and self._paint_sparse(p, tr, x, y, offsets)
+        ):
             return
         px, py = _map(tr, x, y)
         if decimated:
             px, py = bin_columns(px, py)
+        if self._dash and not self._pairs:
+            self._paint_dashed(p, tr, px, py, decimated, rect)
+            return
         p.save()
         try:
             p.resetTransform()
@@ -287,6 +297,50 @@ class PixelCurve(_ViewItem):
                         p.translate(dx, dy)
                         p.drawPath(path)
                         p.translate(-dx, -dy)
+        finally:
+            p.restore()
+
+    def _paint_dashed(
+        self,
+        p: QPainter,
+        tr: QTransform,
+        px: FloatArray,
+        py: FloatArray,
+        decimated: bool,
+        rect: QRectF | None,
+    ) -> None:
+        """Draw a dashed polyline (device pixels) as :func:`dash_pieces` cuts it.
+
+        A partial repaint's slice starts where the first piece it exposes
+        starts, so it draws the dashes a full paint draws there; pieces
+        wholly outside the exposed rect (the slice's first) are not drawn.
+        """
+        if px.size >= 2 and px[-1] < px[0]:  # a view whose x runs right to left
+            px, py = px[::-1], py[::-1]
+        ranges, strokes = dash_pieces(px, py, tr.dx(), steps=not decimated)
+        lo, hi = -math.inf, math.inf
+        if rect is not None:
+            a, b = rect.left() * tr.m11() + tr.dx(), rect.right() * tr.m11() + tr.dx()
+            lo, hi = min(a, b) - 2.0, max(a, b) + 2.0  # a 1-pixel antialiased pen reaches 1 px out
+        gaps = math.isnan(float(py.sum()))
+        p.save()
+        try:
+            p.resetTransform()
+            p.setRenderHint(_ANTIALIASING, True)
+            p.setPen(self._pen)
+            # (One path of all the pieces as subpaths draws the same pixels, but measured
+            # slower on a full paint: 0.9 against 0.7 ms for a 2,000-key curve.)
+            for a, b in ranges:
+                if px[b] < lo or px[a] > hi:
+                    continue
+                if gaps:  # each finite run of the piece starts its dashes
+                    p.drawPath(pg.arrayToQPath(px[a : b + 1], py[a : b + 1], connect="finite"))
+                else:
+                    p.drawPolyline(_polygon(px[a : b + 1], py[a : b + 1]))
+            for j in strokes:
+                top, bottom = (j, j + 1) if py[j] <= py[j + 1] else (j + 1, j)
+                if lo <= px[j] <= hi:  # (a step's ends are finite: NaN never rises)
+                    p.drawLine(QPointF(px[top], py[top]), QPointF(px[bottom], py[bottom]))
         finally:
             p.restore()
 
@@ -385,6 +439,90 @@ class PixelCurve(_ViewItem):
         finally:
             p.restore()
         return True
+
+
+#: Device pixels: a dashed line's pattern (6 on, 4 off) restarts at every multiple of this
+#: from the view's x = 0 (see dash_pieces), so a partial repaint draws a full paint's dashes.
+DASH_CELL = 80.0
+#: Device pixels: a segment narrower than this and taller than wide is a step (see dash_pieces).
+_STEP_DX = 0.05
+
+
+def _from_dash_cell_start(tr: QTransform, left: float, right: float) -> tuple[float, float]:
+    """Move the start (screen left) of a view x-range back to where its first dash cell starts (see :func:`dash_pieces`).
+
+    Only the start (the screen's left) moves: a piece must be drawn from its
+    start for its dashes to fall where a full paint's do, but cutting it
+    short at the other end changes none of them.
+    """
+    scale = tr.m11()
+    if scale == 0.0 or not (math.isfinite(left) and math.isfinite(right)):
+        return left, right
+    # In device pixels from the view's x = 0 (where the cells are counted from).
+    a, b = left * scale, right * scale
+    lo = min(a, b)
+    # Three device pixels before the boundary: the segment crossing it is in the slice, and
+    # so are whole the decimation columns just before it (the piece starts at their point).
+    start = (math.floor(lo / DASH_CELL) * DASH_CELL - 3.0) / scale
+    return (start, right) if scale > 0 else (left, start)
+
+
+def dash_pieces(
+    px: FloatArray, py: FloatArray, origin: float, steps: bool = True
+) -> tuple[list[tuple[int, int]], list[int]]:
+    """Where a dashed polyline (device pixels, x ascending) is cut into pieces that each start their dashes.
+
+    A dash pattern starts afresh where a polyline starts.  Were the line
+    drawn in one, its dashes would depend on where the drawing started, and
+    a partial repaint (which starts near the exposed rect) would shift them
+    against a full paint's.  Here a piece starts at every dash cell boundary
+    ``b = origin + k * DASH_CELL``, at the last sample before ``b`` (so the
+    segment across ``b`` is the new piece's first), and the previous piece
+    ends there: each piece depends on the samples from its start to the next
+    boundary only, wherever the drawing started.  With ``steps``, each
+    near-vertical segment (a step; narrower than ``_STEP_DX``) is a piece of
+    its own drawn downwards, so that a spike up and back down (a ``stepnext``
+    key) has both strokes dashed alike instead of filling each other's gaps;
+    a decimated line (all vertical strokes) keeps them in its pieces.
+
+    Returns
+    -------
+    ranges
+        ``(first, last)`` sample indices of each piece, inclusive, in order;
+        each has at least two samples.
+    strokes
+        The steps: segment ``j`` joins samples ``j`` and ``j + 1``.
+    """
+    n = px.size
+    if n < 2:
+        return [], []
+    # Cuts, as (sample, kind): kind 0 a piece starts at the sample (cell boundary), 1 the
+    # segment from the sample is a step.
+    cuts: list[tuple[int, int]] = []
+    first = math.ceil((float(px[0]) - origin) / DASH_CELL)
+    last = math.floor((float(px[-1]) - origin) / DASH_CELL)
+    if last >= first:
+        ends = px.searchsorted(np.arange(first, last + 1) * DASH_CELL + origin, side="left")
+        cuts += [(int(e) - 1, 0) for e in ends.tolist() if 0 < e < n]
+    strokes: list[int] = []
+    if steps:
+        narrow = np.flatnonzero(np.diff(px) < _STEP_DX)
+        if narrow.size:
+            rise = np.abs(py[narrow + 1] - py[narrow])
+            strokes = narrow[rise > px[narrow + 1] - px[narrow]].tolist()
+            cuts += [(j, 1) for j in strokes]
+    if not cuts:
+        return [(0, n - 1)], []
+    cuts.sort()
+    ranges: list[tuple[int, int]] = []
+    start = 0
+    for at, kind in cuts:
+        if at > start:
+            ranges.append((start, at))
+        start = max(start, at + kind)
+    if start < n - 1:
+        ranges.append((start, n - 1))
+    return ranges, strokes
 
 
 _OFFSETS_1PX = ((0.0, 0.0),)

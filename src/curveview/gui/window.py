@@ -749,10 +749,6 @@ class MainWindow(QMainWindow):
             self._redraw()
         self.strip.set_cursor(self.cursor_frame)
         self._update_info()
-        # A drag's partial repaints each start the other package's dashed overlay afresh, so
-        # its dashes may not line up where they meet; once edits pause, both plots repaint whole.
-        for plot in (self.maya_plot, self.houdini_plot):
-            plot.viewport().update()
 
     def _redraw(self) -> None:
         for plot in (self.maya_plot, self.houdini_plot):
