@@ -5,9 +5,12 @@ from __future__ import annotations
 import functools
 import itertools
 import math
+import os
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 pytest.importorskip("PySide6.QtWidgets")
 
@@ -281,3 +284,49 @@ def test_a_dashed_line_draws_a_spike_s_two_strokes_alike(qapp) -> None:  # type:
     span = column[rows[0] : rows[-1] + 1]
     assert rows[-1] - rows[0] > 120  # the spike: 50 units * 3 px
     assert np.count_nonzero(span < 40) > 30, "the spike's strokes must leave the dash gaps open"
+
+
+MAX_EXAMPLES = int(os.environ.get("CURVEVIEW_FUZZ_EXAMPLES", "80"))
+
+
+@settings(
+    max_examples=MAX_EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
+@given(
+    data=st.data(),
+    n=st.integers(2, 400),
+    origin=st.floats(-50.0, 50.0),
+    dense=st.booleans(),
+    line=st.sampled_from([(1, True), (1, False), (2, False)]),
+)
+def test_any_exposed_rect_of_a_line_is_what_a_full_paint_draws(
+    qapp,  # type: ignore[no-untyped-def]
+    data: st.DataObject,
+    n: int,
+    origin: float,
+    dense: bool,
+    line: tuple[int, bool],
+) -> None:
+    """Random lines (steps, gaps, repeated frames, dense or sparse), view offsets and rects;
+    dashed (the overlay) and solid, 1 and 2 pixels wide."""
+    seed = data.draw(st.integers(0, 2**32 - 1), label="seed")
+    rng = np.random.default_rng(seed)
+    span = 75.0 if not dense else 75.0 * n / 1200.0
+    x = np.sort(rng.uniform(0.0, span, n))
+    if n > 10:
+        x[n // 3 : n // 3 + 2] = x[n // 3]  # a step: two samples at one frame
+    y = 30.0 + 25.0 * np.sin(x / rng.uniform(0.5, 6.0)) + rng.normal(0.0, 3.0, n)
+    if data.draw(st.booleans(), label="gap") and n > 4:
+        y[rng.integers(0, n, 2)] = np.nan
+    curve = PixelCurve("#56b4e9", width=line[0], dash=line[1])
+    curve.setData(x, y, update=False)
+    paint = functools.partial(_paint_item, curve, shift=(10.0 + origin, 190.0))
+    full = paint(None)
+    left = data.draw(st.floats(0.0, 310.0), label="left")
+    width = data.draw(st.floats(1.0, 120.0), label="width")
+    top = data.draw(st.floats(0.0, 190.0), label="top")
+    height = data.draw(st.floats(1.0, 200.0), label="height")
+    exposed = (left, top, width, height)
+    assert paint(exposed) == _clipped(full, exposed)

@@ -237,8 +237,11 @@ class PixelCurve(_ViewItem):
             if self._dash and not self._pairs:
                 left, right = _from_dash_cell_start(tr, left, right)
             if not self._pairs:
-                i0 = max(int(x.searchsorted(left, side="left")) - 1, 0)
-                i1 = min(int(x.searchsorted(right, side="right")) + 1, x.size)
+                # Two samples beyond each side: Qt draws a polyline's first and last segments
+                # a little differently from the same segments inside a longer one (a pixel
+                # at the joint can change), so the slice's end segments must lie outside.
+                i0 = max(int(x.searchsorted(left, side="left")) - 2, 0)
+                i1 = min(int(x.searchsorted(right, side="right")) + 2, x.size)
                 if i1 - i0 < 2:
                     return
                 x, y = x[i0:i1], y[i0:i1]
