@@ -1088,3 +1088,40 @@ def test_hovering_a_key_or_handle_shows_its_numbers_in_both_conventions(
     away = data_to_viewport(plot, x0 + 0.5 * (x1 - x0), y0 + 0.93 * (y1 - y0))
     send_mouse(plot.viewport(), QEvent.Type.MouseMove, away, none, none)
     qtbot.waitUntil(lambda: not QToolTip.isVisible(), timeout=3000)  # Qt hides it after a moment
+
+
+@pytest.mark.filterwarnings("ignore::curveview.UnevaluatedExpressionWarning")
+def test_the_cursor_readout_says_why_houdini_has_no_value(window: MainWindow) -> None:
+    """On a segment whose expression curveview does not evaluate, the readout names the reason
+    instead of printing nan; on an evaluated segment it shows both values."""
+    keys = [
+        cv.HoudiniKey(1, 0.0, 0.0, 0.0, function="linear()"),
+        cv.HoudiniKey(11, 2.0, 0.0, 0.0, function="$F * 2"),
+        cv.HoudiniKey(21, 4.0, 0.0, 0.0, function="constant()"),
+        cv.HoudiniKey(31, 1.0, 0.0, 0.0),
+    ]
+    channel = cv.HoudiniChannel(keys, fps=24.0, name="expr")
+    window.load_document(cv.Document(curves=[channel], fps=24.0, format="test"), None)
+    QApplication.processEvents()
+    state = window.model.state()
+    assert state.expression_at(15.0) == "$F * 2"
+    assert state.expression_at(5.0) is None and state.expression_at(25.0) is None
+    window.set_cursor(15.0)
+    text = window.strip.readout.text()
+    assert "Houdini not evaluated (an expression)" in text and "|Δ| —" in text
+    assert "nan" not in text
+    m, _ = window.sampler.value_at(15.0)
+    assert math.isfinite(m) and f"Maya {m:.6g}" in text
+    window.set_cursor(5.0)
+    text = window.strip.readout.text()
+    assert (
+        "not evaluated" not in text and "Houdini 0.8" in text
+    )  # linear from 0 to 2 over 10 frames
+    # A one-key channel whose expression is its whole value: nothing to compare anywhere.
+    only = cv.HoudiniChannel([cv.HoudiniKey(1001, 1.0, 0.0, 0.0, function="$F / 24")], fps=24.0)
+    window.load_document(cv.Document(curves=[only], fps=24.0, format="test"), None)
+    QApplication.processEvents()
+    window.model.flush()
+    QApplication.processEvents()
+    assert "nothing to compare" in window.strip.header.text()
+    assert "Houdini not evaluated (an expression)" in window.strip.readout.text()

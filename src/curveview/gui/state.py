@@ -565,6 +565,28 @@ class CurveState:
                 return _splice_report(self, old.report, a, b)
         return compute_report(self.maya, self.houdini, self)
 
+    def expression_at(self, frame: float) -> str | None:
+        """The Houdini expression curveview does not evaluate that gives the value at ``frame``, if one does.
+
+        A segment's expression applies from its key to the next, the last
+        key's from it on (everywhere, for a one-key channel).  Before the
+        first key and after the last, extrapolation repeats or holds the
+        keyed part: there the channel's first unevaluated expression, if any.
+        """
+        keys = self.houdini.keys
+        if not keys:
+            return None
+        last_open = self.houdini.last_expression_unevaluated
+        i = int(np.searchsorted(self.frames, frame, side="right")) - 1
+        if 0 <= i < len(keys) - 1:
+            return keys[i].function if self.h_functions[i] is None else None
+        if last_open and (i >= 0 or len(keys) == 1):
+            return keys[-1].function
+        unevaluated = [
+            k.function for k, f in zip(keys, self.h_functions, strict=False) if f is None
+        ]
+        return unevaluated[0] if unevaluated else None
+
     def segment_reason_text(self, frame: float) -> str:
         """Reasons of the segment at ``frame``, one per line, for a tooltip."""
         seg = self.report.segment_at(frame)

@@ -187,7 +187,7 @@ class DifferenceStrip(QWidget):
         if math.isfinite(report.max_abs_error):
             largest = f"largest |Maya − Houdini| = <b>{report.max_abs_error:.4g}</b> at frame <b>{report.at_frame:g}</b>"
         else:
-            largest = "no comparable samples"
+            largest = "no frame where both are evaluated: nothing to compare"
         parts = [f'<span style="color:{theme.DIFF}">{largest}</span>']
         parts.append(
             f'<span style="color:#BDBDBD">{n_bad} non-exact segment{"s" if n_bad != 1 else ""} shaded — hover for the reasons</span>'
@@ -215,13 +215,26 @@ class DifferenceStrip(QWidget):
         )
 
     def set_cursor(self, frame: float) -> None:
-        """Move the time cursor and show both curves' values there."""
+        """Move the time cursor and show both curves' values there (or why one has none)."""
         self.cursor.setValue(frame)
         m, h = self.sampler.value_at(frame)
         if math.isfinite(m) or math.isfinite(h):
+            delta = f"{abs(m - h):.3g}" if math.isfinite(m) and math.isfinite(h) else "—"
             self.readout.setText(
-                f"cursor frame {frame:.6g}:  Maya {m:.6g}  ·  Houdini {h:.6g}  ·  |Δ| {abs(m - h):.3g}"
+                f"cursor frame {frame:.6g}:  Maya {self._reading(m, frame)}  ·  "
+                f"Houdini {self._reading(h, frame)}  ·  |Δ| {delta}"
             )
+
+    def _reading(self, value: float, frame: float) -> str:
+        """A value for the readout; for none, why (an expression is the usual reason)."""
+        if math.isfinite(value):
+            return f"{value:.6g}"
+        if not math.isnan(value):
+            return f"{value} (overflow)"
+        state = self.model.state()
+        if state is not None and state.expression_at(frame) is not None:
+            return "not evaluated (an expression)"
+        return "not a number"
 
     def scrub(self, frame: float) -> None:
         """Move the time cursor from the strip (click or drag)."""
