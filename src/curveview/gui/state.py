@@ -600,7 +600,9 @@ def segment_text(seg: SegmentReport) -> str:
     label = {"pre": "pre-infinity", "post": "post-infinity"}.get(seg.part, f"segment {seg.index}")
     lines = [
         f"{label}: frames {seg.start_frame:g}–{seg.end_frame:g}  (Maya {seg.maya_kind} → Houdini {seg.houdini_function})",
-        f"largest |Maya − Houdini| = {seg.max_abs_error:.3g} at frame {seg.at_frame:g}",
+        f"largest |Maya − Houdini| = {seg.max_abs_error:.3g} at frame {seg.at_frame:g}"
+        if math.isfinite(seg.max_abs_error)
+        else "no frame here where both are evaluated: nothing to compare",
     ]
     if not seg.reasons:
         lines.append("exact: the seed's conversion gives the same curve")
