@@ -1114,9 +1114,12 @@ def test_the_cursor_readout_says_why_houdini_has_no_value(window: MainWindow) ->
     assert math.isfinite(m) and f"Maya {m:.6g}" in text
     window.set_cursor(5.0)
     text = window.strip.readout.text()
-    assert (
-        "not evaluated" not in text and "Houdini 0.8" in text
-    )  # linear from 0 to 2 over 10 frames
+    # Linear from 0 to 2 over 10 frames.
+    assert "not evaluated" not in text and "Houdini 0.8" in text
+    # The segment's tooltip says the same, not "nan at frame 11".
+    tip = state.segment_reason_text(15.0)
+    assert "nothing to compare" in tip and "nan" not in tip
+    assert "largest |Maya − Houdini| = " in state.segment_reason_text(5.0)
     # A one-key channel whose expression is its whole value: nothing to compare anywhere.
     only = cv.HoudiniChannel([cv.HoudiniKey(1001, 1.0, 0.0, 0.0, function="$F / 24")], fps=24.0)
     window.load_document(cv.Document(curves=[only], fps=24.0, format="test"), None)
