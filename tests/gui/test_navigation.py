@@ -7,6 +7,7 @@ linked in time) and that nothing in the document changed.
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from guihelpers import data_to_viewport, drag, send_mouse, viewport_to_data
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
@@ -147,3 +148,46 @@ def test_both_plots_keep_the_same_range_through_window_resizes(
         assert maya.vb.viewRange() == houdini.vb.viewRange(), size
         for value in (0.0, 3.5, 7.0):
             assert _row_of(maya, value) == pytest.approx(_row_of(houdini, value), abs=0.5), size
+
+
+def _count_key_redraws(window: MainWindow, monkeypatch: pytest.MonkeyPatch) -> dict[str, int]:
+    counts = {"maya": 0, "houdini": 0}
+    for plot in (window.maya_plot, window.houdini_plot):
+        draw = plot._redraw_keys
+
+        def counted(*args: object, _draw=draw, _name=plot.package) -> None:  # type: ignore[no-untyped-def]
+            counts[_name] += 1
+            _draw(*args)
+
+        monkeypatch.setattr(plot, "_redraw_keys", counted)
+    return counts
+
+
+def _keys_drawn_where_the_view_puts_them(window: MainWindow) -> None:
+    """What each plot shows is what its geometry for the current view and curve says."""
+    state = window.model.state()
+    for plot in (window.maya_plot, window.houdini_plot):
+        geo = plot.geometry()  # computed afresh from the view as it is now
+        assert geo is not None and geo.key_x.size > 0
+        drawn = set(zip(*(a.tolist() for a in plot.keys.data()), strict=True))
+        assert set(zip(geo.key_x.tolist(), geo.key_y.tolist(), strict=True)) <= drawn
+        assert set(geo.key_x.tolist()) <= set(state.frames.tolist())
+        np.testing.assert_array_equal(plot.handles.data()[0], geo.handle_x)
+        np.testing.assert_array_equal(plot.handles.data()[1], geo.handle_y)
+
+
+def test_a_curve_switch_and_a_wheel_notch_draw_the_keys_once(
+    window: MainWindow, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Framing a new curve changes the range several times, a zoom announces x and y apart,
+    and pyqtgraph signals a change again when it first maps through the new range: the keys
+    are still drawn once a plot, for the final view."""
+    counts = _count_key_redraws(window, monkeypatch)
+    window.model.set_current(1)
+    QApplication.processEvents()
+    assert counts == {"maya": 1, "houdini": 1}
+    _keys_drawn_where_the_view_puts_them(window)
+    counts.update(maya=0, houdini=0)
+    _wheel(window.maya_plot, _empty_spot(window), +1)
+    assert counts == {"maya": 1, "houdini": 1}
+    _keys_drawn_where_the_view_puts_them(window)

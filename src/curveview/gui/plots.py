@@ -240,14 +240,22 @@ class EditViewBox(BoundsCache, pg.ViewBox):
         """
         if self.linksBlocked or view is None:
             return
-        lo, hi = view.viewRange()[axis]
+        # Both linked axes at once: pyqtgraph announces a zoom's x and y separately, and
+        # each range change here redraws this plot's keys.  The second announcement then
+        # finds its range already taken and changes nothing.
+        (x0, x1), (y0, y1) = view.viewRange()
+        take_x = axis == pg.ViewBox.XAxis or self.linkedView(pg.ViewBox.XAxis) is view
+        take_y = axis == pg.ViewBox.YAxis or self.linkedView(pg.ViewBox.YAxis) is view
         view.blockLink(True)
         try:
-            self.enableAutoRange(axis, False)
-            if axis == pg.ViewBox.XAxis:
-                self.setXRange(lo, hi, padding=0)
-            else:
-                self.setYRange(lo, hi, padding=0)
+            for taken, ax in ((take_x, pg.ViewBox.XAxis), (take_y, pg.ViewBox.YAxis)):
+                if taken:
+                    self.enableAutoRange(ax, False)
+            self.setRange(
+                xRange=(x0, x1) if take_x else None,
+                yRange=(y0, y1) if take_y else None,
+                padding=0,
+            )
         finally:
             view.blockLink(False)
 
@@ -365,6 +373,9 @@ class CurvePlot(pg.PlotWidget):
         self._drag: dict[str, object] | None = None
         self._grabbed: tuple[int, str] | None = None  # the handle being dragged, drawn highlighted
         self._vm: ViewMap | None = None
+        #: Redraw the keys on every range change (off while the window frames a new curve).
+        self.keys_follow_view = True
+        self._drawing_keys = False
         self.vb.sigRangeChanged.connect(self._range_changed)
         self.vb.sigResized.connect(self._range_changed)
         self.vb.sigTransformChanged.connect(self._range_changed)
@@ -389,6 +400,13 @@ class CurvePlot(pg.PlotWidget):
         With ``changed`` (a key range an edit reached) only those keys' screen
         positions are computed again, as long as the view and selection are the same.
         """
+        self._drawing_keys = True
+        try:
+            self._redraw_keys(changed, update)
+        finally:
+            self._drawing_keys = False
+
+    def _redraw_keys(self, changed: tuple[int, int] | None, update: bool) -> None:
         old = geo = self._geometry
         state = self.model.state()
         if (
@@ -533,7 +551,11 @@ class CurvePlot(pg.PlotWidget):
 
     def _range_changed(self) -> None:
         self._vm = None
-        self.redraw_keys()
+        # pyqtgraph brings its view matrix up to date when it is first read after a range
+        # change, and only then signals the change: from inside redraw_keys, whose
+        # view_map() read it and so draws for the new range already.
+        if self.keys_follow_view and not self._drawing_keys:
+            self.redraw_keys()
 
     def view_map(self) -> ViewMap:
         """The current view-to-scene map (cached until the view range or the size changes)."""

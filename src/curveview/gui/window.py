@@ -107,6 +107,9 @@ class MainWindow(QMainWindow):
         self.settings = settings if settings is not None else Settings()
         self.model = EditorModel(self)
         self.sampler = Sampler()
+        self._switching = False  # framing a newly current curve: views are drawn once at the end
+        # (state, selection) the keys were last drawn for by a curve switch (see _selection_changed).
+        self._keys_drawn_for: tuple[object, object] | None = None
         self.options = PlotOptions()
         self.settings.load_options(self.options)
         self.path: Path | None = None
@@ -710,11 +713,23 @@ class MainWindow(QMainWindow):
     def _current_changed(self, index: int) -> None:
         state = self.model.state()
         self.sampler.state = None
-        self._sync_controls()
-        self.frame_all()
-        self.sampler.set_state(state, None)
+        # Framing the new curve changes both plots' ranges (each change asks for the keys and
+        # a re-sample); everything is drawn once below, for the final view.
+        self._switching = True
+        for plot in (self.maya_plot, self.houdini_plot):
+            plot.keys_follow_view = False
+        try:
+            self._sync_controls()
+            self.frame_all()
+            self.sampler.set_state(state, None)
+        finally:
+            self._switching = False
+            for plot in (self.maya_plot, self.houdini_plot):
+                plot.keys_follow_view = True
         self._view_changed()
         self._redraw()
+        # The model announces the new curve's empty selection next: already drawn.
+        self._keys_drawn_for = (state, self.model.selection)
         if state is not None and state.n_keys:
             self.set_cursor(float(state.frames[0]))
         self.model.flush()
@@ -734,8 +749,15 @@ class MainWindow(QMainWindow):
         self.strip.apply_edit(dirty)  # type: ignore[arg-type]
 
     def _selection_changed(self) -> None:
-        self.maya_plot.redraw_keys()
-        self.houdini_plot.redraw_keys()
+        drawn = self._keys_drawn_for
+        self._keys_drawn_for = None
+        if (
+            drawn is None
+            or drawn[0] is not self.model.state()
+            or drawn[1] is not self.model.selection
+        ):
+            self.maya_plot.redraw_keys()
+            self.houdini_plot.redraw_keys()
         self._update_info()
 
     def _report_ready(self, index: int) -> None:
@@ -758,6 +780,8 @@ class MainWindow(QMainWindow):
         self._update_info()
 
     def _view_changed(self, *args: object) -> None:
+        if self._switching:
+            return  # _current_changed re-samples once the new curve is framed
         (x0, x1), (y0, y1) = self.maya_plot.vb.viewRange()
         self.strip.value_span = max(abs(y1 - y0), 1e-300)
         width = max(self.maya_plot.vb.width(), self.houdini_plot.vb.width(), 200)
