@@ -326,11 +326,8 @@ class PixelCurve(_ViewItem):
             a, b = rect.left() * tr.m11() + tr.dx(), rect.right() * tr.m11() + tr.dx()
             lo, hi = min(a, b) - 2.0, max(a, b) + 2.0  # a 1-pixel antialiased pen reaches 1 px out
         gaps = math.isnan(float(py.sum()))
-        p.save()
+        _begin_device_pixels(p, self._pen)
         try:
-            p.resetTransform()
-            p.setRenderHint(_ANTIALIASING, True)
-            p.setPen(self._pen)
             # (One path of all the pieces as subpaths draws the same pixels, but measured
             # slower on a full paint: 0.9 against 0.7 ms for a 2,000-key curve.)
             for a, b in ranges:
@@ -430,11 +427,8 @@ class PixelCurve(_ViewItem):
         view *= (sx, sy)
         view += (ox, oy)
         np.minimum(np.maximum(view, -_LIMIT, out=view), _LIMIT, out=view)
-        p.save()
+        _begin_device_pixels(p, self._pen)
         try:
-            p.resetTransform()
-            p.setRenderHint(_ANTIALIASING, True)
-            p.setPen(self._pen)
             for dx, dy in offsets:
                 p.translate(dx, dy)
                 p.drawPolyline(polygon)
@@ -554,6 +548,14 @@ def pass_offsets(width: float, dpr: float) -> tuple[tuple[float, float], ...]:
     splits = min(4, max(1, math.ceil(spread * dpr - 1e-9)))
     steps = [spread * k / splits for k in range(1, splits + 1)]
     return ((0.0, 0.0), *((d, 0.0) for d in steps), *((0.0, d) for d in steps))
+
+
+def _begin_device_pixels(p: QPainter, pen: QPen) -> None:
+    """Save the painter, then draw in device pixels, antialiased, with ``pen`` (the caller restores)."""
+    p.save()
+    p.resetTransform()
+    p.setRenderHint(_ANTIALIASING, True)
+    p.setPen(pen)
 
 
 def _polygon(px: FloatArray, py: FloatArray) -> QPolygonF:
