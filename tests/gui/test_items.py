@@ -330,3 +330,12 @@ def test_any_exposed_rect_of_a_line_is_what_a_full_paint_draws(
     height = data.draw(st.floats(1.0, 200.0), label="height")
     exposed = (left, top, width, height)
     assert paint(exposed) == _clipped(full, exposed)
+
+
+def test_two_samples_a_hair_apart_on_a_slope_are_not_a_step() -> None:
+    """Only a segment at least a device pixel tall is drawn as a step of its own."""
+    px = np.array([0.0, 10.0, 10.01, 20.0])
+    py = np.array([0.0, 30.0, 30.03, 60.0])  # steep, but the hair is 0.03 px tall
+    assert dash_pieces(px, py, 1000.0) == ([(0, 3)], [])
+    py[2] = 31.0  # a pixel tall: a step
+    assert dash_pieces(px, py, 1000.0) == ([(0, 1), (2, 3)], [1])

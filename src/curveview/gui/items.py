@@ -441,16 +441,17 @@ class PixelCurve(_ViewItem):
 #: Device pixels: a dashed line's pattern (6 on, 4 off) restarts at every multiple of this
 #: from the view's x = 0 (see dash_pieces), so a partial repaint draws a full paint's dashes.
 DASH_CELL = 80.0
-#: Device pixels: a segment narrower than this and taller than wide is a step (see dash_pieces).
+#: Device pixels: a segment narrower than this and at least _STEP_RISE tall is a step (see
+#: dash_pieces); two samples a hair apart on a steep slope are not.
 _STEP_DX = 0.05
+_STEP_RISE = 1.0
 
 
 def _from_dash_cell_start(tr: QTransform, left: float, right: float) -> tuple[float, float]:
     """Move the start (screen left) of a view x-range back to where its first dash cell starts (see :func:`dash_pieces`).
 
-    Only the start (the screen's left) moves: a piece must be drawn from its
-    start for its dashes to fall where a full paint's do, but cutting it
-    short at the other end changes none of them.
+    A piece must be drawn from its start for its dashes to fall where a full
+    paint's do; cutting it short at the other end changes none of them.
     """
     scale = tr.m11()
     if scale == 0.0 or not (math.isfinite(left) and math.isfinite(right)):
@@ -477,8 +478,8 @@ def dash_pieces(
     segment across ``b`` is the new piece's first), and the previous piece
     ends there: each piece depends on the samples from its start to the next
     boundary only, wherever the drawing started.  With ``steps``, each
-    near-vertical segment (a step; narrower than ``_STEP_DX``) is a piece of
-    its own drawn downwards, so that a spike up and back down (a ``stepnext``
+    step (a segment narrower than ``_STEP_DX`` and at least ``_STEP_RISE``
+    tall) is a piece of its own drawn downwards, so that a spike up and back down (a ``stepnext``
     key) has both strokes dashed alike instead of filling each other's gaps;
     a decimated line (all vertical strokes) keeps them in its pieces.
 
@@ -506,7 +507,7 @@ def dash_pieces(
         narrow = np.flatnonzero(np.diff(px) < _STEP_DX)
         if narrow.size:
             rise = np.abs(py[narrow + 1] - py[narrow])
-            strokes = narrow[rise > px[narrow + 1] - px[narrow]].tolist()
+            strokes = narrow[rise >= _STEP_RISE].tolist()
             cuts += [(j, 1) for j in strokes]
     if not cuts:
         return [(0, n - 1)], []
