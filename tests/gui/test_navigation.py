@@ -181,12 +181,20 @@ def test_a_curve_switch_and_a_wheel_notch_draw_the_keys_once(
 ) -> None:
     """Framing a new curve changes the range several times, a zoom announces x and y apart,
     and pyqtgraph signals a change again when it first maps through the new range: the keys
-    are still drawn once a plot, for the final view."""
+    are still drawn once a plot, and the curve sampled once, for the final view."""
     counts = _count_key_redraws(window, monkeypatch)
+    resamples = []
+    resample = window.sampler.resample
+    monkeypatch.setattr(window.sampler, "resample", lambda: (resamples.append(1), resample()))
     window.model.set_current(1)
     QApplication.processEvents()
     assert counts == {"maya": 1, "houdini": 1}
     _keys_drawn_where_the_view_puts_them(window)
+    # The new curve is sampled once, for the view it is framed in.
+    assert len(resamples) == 1
+    shown = window.sampler.x.copy()
+    resample()
+    np.testing.assert_array_equal(window.sampler.x, shown)
     counts.update(maya=0, houdini=0)
     _wheel(window.maya_plot, _empty_spot(window), +1)
     assert counts == {"maya": 1, "houdini": 1}

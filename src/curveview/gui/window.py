@@ -721,6 +721,9 @@ class MainWindow(QMainWindow):
         try:
             self._sync_controls()
             self.frame_all()
+            # The new view first, so that the new curve is sampled once, for it (the sampler
+            # has no state yet: this only records the view).
+            self.sampler.set_view(*self._sampling_view())
             self.sampler.set_state(state, None)
         finally:
             self._switching = False
@@ -784,13 +787,18 @@ class MainWindow(QMainWindow):
             return  # _current_changed re-samples once the new curve is framed
         (x0, x1), (y0, y1) = self.maya_plot.vb.viewRange()
         self.strip.value_span = max(abs(y1 - y0), 1e-300)
-        width = max(self.maya_plot.vb.width(), self.houdini_plot.vb.width(), 200)
-        if self.sampler.set_view(x0, x1, int(width)):
+        if self.sampler.set_view(*self._sampling_view()):
             for plot in (self.maya_plot, self.houdini_plot):
                 plot.redraw_curves()
         # The strip is wider than each plot: it shows the same frames, not the same pixels.
         self.strip.vb.setXRange(x0, x1, padding=0.0)
         self.strip.redraw()
+
+    def _sampling_view(self) -> tuple[float, float, int]:
+        """The frames in view and the plots' width in pixels, as the sampler takes them."""
+        (x0, x1), _ = self.maya_plot.vb.viewRange()
+        width = max(self.maya_plot.vb.width(), self.houdini_plot.vb.width(), 200)
+        return x0, x1, int(width)
 
     def eventFilter(self, watched: QObject, event: QEvent) -> bool:
         """Re-sample when a plot is resized."""
