@@ -774,6 +774,11 @@ class MainWindow(QMainWindow):
             self._redraw()
         self.strip.set_cursor(self.cursor_frame)
         self._update_info()
+        # The other package's dashed overlay restarts its dashes at fixed screen columns, but
+        # an edit that changes the line's length shifts the dashes of the rest of its column,
+        # right of what the edit repainted: once edits pause, both plots repaint whole.
+        for plot in (self.maya_plot, self.houdini_plot):
+            plot.viewport().update()
 
     def _redraw(self) -> None:
         for plot in (self.maya_plot, self.houdini_plot):
