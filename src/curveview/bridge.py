@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -123,6 +124,7 @@ def to_houdini(
     values = curve.values
     # The numbers are checked here as arrays; keys are then made without per-field checks.
     numbers = np.array([in_slope, out_slope, in_accel, out_accel])
+    make: Callable[..., HoudiniKey]
     if np.isfinite(numbers).all() and (numbers[2:] >= 0.0).all():
         make = HoudiniKey._trusted
     else:

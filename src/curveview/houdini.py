@@ -123,10 +123,12 @@ class HoudiniKey:
         out_accel: float | None,
         function: str,
         in_value: float | None,
+        metadata: Mapping[str, Any] | None = None,
     ) -> HoudiniKey:
         """A key from numbers the caller has already checked (Python floats, finite, accels >= 0).
 
-        For converters that validate whole arrays at once (``bridge.to_houdini``):
+        For converters and readers that validate whole arrays at once
+        (``bridge.to_houdini``, the ``.chn`` reader):
         it skips the per-field checks of the constructor, which cost more than
         the conversion itself on the few keys a drag re-converts.
         """
@@ -140,7 +142,7 @@ class HoudiniKey:
         set_(key, "out_accel", out_accel)
         set_(key, "function", function)
         set_(key, "in_value", in_value)
-        set_(key, "metadata", {})
+        set_(key, "metadata", {} if metadata is None else metadata)
         return key
 
     @property

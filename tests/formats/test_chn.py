@@ -580,3 +580,53 @@ def test_bezier_without_accel_warns(tmp_path: Path) -> None:
     # Default accels give the Hermite cubic, symmetric about the middle.
     assert ty.evaluate([13.0])[0] == pytest.approx(0.5, abs=1e-12)
     assert any("store no accel" in w for w in doc.warnings)
+
+
+@given(
+    st.text(alphabet="ab\n", max_size=200),
+    st.lists(st.integers(min_value=0, max_value=200), max_size=30),
+)
+def test_line_numbers_are_right_whatever_order_they_are_asked_in(
+    text: str, positions: list[int]
+) -> None:
+    source = chn.TextSource("<test>", text)
+    for pos in positions:
+        pos = min(pos, len(text))
+        assert source.line_of(pos) == text.count("\n", 0, pos) + 1
+
+
+def test_a_late_error_in_a_big_file_names_its_line(tmp_path: Path) -> None:
+    channels = [
+        cv.to_houdini(
+            cv.MayaCurve([cv.MayaKey(1.0 + k, float(k)) for k in range(40)], name=f"c{i}")
+        )
+        for i in range(60)
+    ]
+    text = chn.format_chn(channels)
+    lines = text.splitlines(keepends=True)
+    # Break the accel of a segment in the last channel, found by its line.
+    bad_line = max(i for i, line in enumerate(lines) if "accel = " in line) - 3
+    lines[bad_line] = re.sub(r"accel = \S+", "accel = -1", lines[bad_line], count=1)
+    path = tmp_path / "big.chn"
+    path.write_text("".join(lines))
+    with pytest.raises(cv.FormatError) as caught:
+        chn.read(path)
+    assert caught.value.line == bad_line + 1, str(caught.value)
+
+
+def test_segment_lengths_that_add_up_past_a_float_are_refused_at_their_line(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / "overflow.chn"
+    path.write_text(
+        "{\n    channel tx {\n      lefttype = extend\n      righttype = extend\n"
+        "      segment { length = 1e308 value = 0 1 expr = bezier() }\n"
+        "      segment { length = 1e308 value = 1 2 expr = bezier() }\n"
+        "      segment { length = 0 value = 2 2 expr = bezier() }\n    }\n}\n"
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no numpy overflow warning on the way
+        with pytest.raises(cv.FormatError) as caught:
+            chn.read(path)
+    assert caught.value.line == 6
+    assert "add up past what a float holds" in str(caught.value)

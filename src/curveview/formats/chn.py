@@ -116,10 +116,20 @@ class TextSource:
     text: str
     record: str | None = None
     data_offset: int | None = None
+    #: The last position asked for and its line: the reader asks in file order, so each
+    #: question counts only the newlines since the last (a count from the start each
+    #: time made reading a big file quadratic).
+    _last_line: list[int] = field(default_factory=lambda: [0, 1], compare=False, repr=False)
 
     def line_of(self, pos: int) -> int:
         """1-based line number of character ``pos``."""
-        return self.text.count("\n", 0, pos) + 1
+        last_pos, last_line = self._last_line
+        if pos >= last_pos:
+            line = last_line + self.text.count("\n", last_pos, pos)
+        else:
+            line = last_line - self.text.count("\n", pos, last_pos)
+        self._last_line[:] = (pos, line)
+        return line
 
     def error(self, pos: int, message: str) -> FormatError:
         """A :class:`FormatError` at character ``pos`` of the text."""
@@ -649,9 +659,17 @@ def _build_channel(
             )
     start = _scalar(source, raw.start, 0.0)
     default = _scalar(source, raw.default, 0.0)
-    seconds = np.cumsum(np.concatenate([[start], lengths]))
     open_end = n > 0 and bool(lengths[-1] > 0.0)
-    frames = frames_from_seconds(seconds if open_end else seconds[:n], fps)
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported below
+        seconds = np.cumsum(np.concatenate([[start], lengths]))
+        frames = frames_from_seconds(seconds if open_end else seconds[:n], fps)
+    overflowed = np.flatnonzero(~np.isfinite(frames))
+    if overflowed.size:
+        raise numbers.error(
+            first + min(int(overflowed[0]), n - 1),
+            0,
+            "the keys' times add up past what a float holds: expected a time in range",
+        )
     collapsed = np.flatnonzero(np.diff(frames) <= 0.0)
     if collapsed.size:
         raise numbers.error(
@@ -686,17 +704,18 @@ def _build_channel(
                 )
         if a0l[i] is None and (i < n - 1 or open_end) and function_name(seg.expr) == "bezier":
             bezier_without_accel += 1
+        # Every number was checked above, as arrays: finite, accels >= 0, frames increasing.
         keys.append(
-            HoudiniKey(
-                frame=fl[i],
-                value=v0l[i],
-                in_slope=s1l[prev] if prev is not None else 0.0,
-                out_slope=s0l[i],
-                in_accel=a1l[prev] if prev is not None else None,
-                out_accel=a0l[i],
-                function=seg.expr,
-                in_value=None if entering == v0l[i] else entering,
-                metadata=metadata,
+            HoudiniKey._trusted(
+                fl[i],
+                v0l[i],
+                s1l[prev] if prev is not None else 0.0,
+                s0l[i],
+                a1l[prev] if prev is not None else None,
+                a0l[i],
+                seg.expr,
+                None if entering == v0l[i] else entering,
+                metadata,
             )
         )
     if open_end:
