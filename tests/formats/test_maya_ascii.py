@@ -768,7 +768,7 @@ def test_progress_is_ignored_by_formats_that_do_not_report_it(tmp_path: Path) ->
     from curveview import formats
     from curveview.demo import demo_document
 
-    path = tmp_path / "demo.anim"
+    path = tmp_path / "demo.json"
     formats.save(demo_document(), path)
     assert not formats.reader_reports_progress(formats.spec_for(path))
     assert formats.reader_reports_progress(formats.spec_for(tmp_path / "x.ma"))

@@ -18,6 +18,7 @@ from pathlib import Path
 from types import ModuleType
 
 from curveview.document import Document, FormatError
+from curveview.formats import _progress
 
 
 @dataclass(frozen=True)
@@ -94,7 +95,7 @@ def _reader(spec: FormatSpec) -> Callable[..., Document]:
 
 #: Called now and then by a long read with the fraction done (0 to 1); an exception it
 #: raises stops the read and reaches the caller of :func:`load` as it is.
-Progress = Callable[[float], None]
+Progress = _progress.Progress
 
 
 class _StoppedByProgressError(Exception):
@@ -144,7 +145,7 @@ def load(
         formats that store their own.
     progress
         Called now and then with the fraction read, by the formats whose files
-        get big (:func:`reader_reports_progress`; Maya ASCII); ignored by the
+        get big (:func:`reader_reports_progress`; Maya ASCII, .anim, .chn); ignored by the
         others.  An exception it raises stops the read and is raised from here
         unchanged (a way to cancel).
 

@@ -38,6 +38,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from curveview.document import Document, FormatError
+from curveview.formats._progress import Progress, ReadProgress
 from curveview.formats.maya_ascii import (
     SUBSTITUTE_TYPES,
     UNITS_PER_RADIAN,
@@ -622,13 +623,20 @@ _HEADER_WORDS = (
 )
 
 
-def read(path: Path) -> Document:
+#: Where an ``.anim`` read stands (the fraction given to ``progress``) once its
+#: statements are split and once its key blocks are parsed (building the curves is the rest).
+_PROGRESS_STRUCTURE, _PROGRESS_BLOCKS = 0.02, 0.85
+
+
+def read(path: Path, progress: Progress | None = None) -> Document:
     """Read a Maya ``.anim`` file.
 
     Parameters
     ----------
     path
         The file.
+    progress
+        Called now and then with the fraction read (:func:`curveview.formats.load`).
 
     Returns
     -------
@@ -643,8 +651,13 @@ def read(path: Path) -> Document:
     """
     path = Path(path)
     src = Source(path, read_source(path, "a Maya .anim file"))
+    reading = ReadProgress(progress)
     with paused_gc():
+        reading.report(0.0)
         items = parse_structure(src)
+        # The key blocks take most of a read; the curves are built from them at the end.
+        blocks = reading.stage(len(src.data), _PROGRESS_STRUCTURE, _PROGRESS_BLOCKS)
+        blocks.at(0)
         warnings: list[str] = []
         header: dict[str, tuple[list[str], int]] = {}
         curves: list[CurveData] = []
@@ -659,6 +672,7 @@ def read(path: Path) -> Document:
                         raise src.error(item.pos, "animData block without an 'anim' line before it")
                     name, metadata = _anim_line(src, pending)
                     curves.append(parse_anim_data(src, item, name, units, warnings, metadata))
+                    blocks.at(item.pos)
                     pending = None
                 else:
                     warnings.append(
@@ -705,10 +719,12 @@ def read(path: Path) -> Document:
                 f"{len(placeholders)} 'anim' line(s) without animData (placeholders for unanimated "
                 f"attributes) skipped: {shown}"
             )
+        blocks.done()
         try:
             maya_curves = build_curves(curves, fps)
         except ValueError as error:  # pragma: no cover - parse_anim_data checks keys first
             raise FormatError(path, str(error)) from error
+        reading.report(1.0)
     return Document(
         curves=list(maya_curves),
         fps=fps,

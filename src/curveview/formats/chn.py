@@ -42,6 +42,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from curveview.document import Document, FormatError
+from curveview.formats._progress import Progress, ReadProgress, Stage
 from curveview.houdini import EXTRAPOLATIONS, HoudiniChannel, HoudiniKey, function_name
 from curveview.units import check_fps
 
@@ -211,10 +212,11 @@ class _Parser:
     knows the position of every number for error messages.
     """
 
-    def __init__(self, source: TextSource, fast: bool):
+    def __init__(self, source: TextSource, fast: bool, stage: Stage | None = None):
         self.src = source
         self.text = source.text
         self.fast = fast
+        self.stage = stage
         self.tok: str | None = None
         self.tpos = 0
         self.tend = 0
@@ -297,6 +299,8 @@ class _Parser:
                 if self.tok != "channel":
                     raise self.error_here("expected 'channel NAME {' or '}'")
                 channels.append(self.channel())
+                if self.stage is not None:
+                    self.stage.at(self.tpos)
             self.advance()
         return channels
 
@@ -549,6 +553,7 @@ def parse_chn_text(
     fps: float,
     record: str | None = None,
     data_offset: int | None = None,
+    progress: Progress | None = None,
 ) -> tuple[list[HoudiniChannel], list[str]]:
     """Parse the text of a chn block into channels.
 
@@ -569,6 +574,9 @@ def parse_chn_text(
     record, data_offset
         For a record of a ``.hip`` archive: its name and the byte offset of its
         data, so errors give the byte offset in the archive.
+    progress
+        Called now and then with the fraction parsed (0 to 1, never going back);
+        an exception it raises stops the parse.
 
     Returns
     -------
@@ -593,19 +601,33 @@ def parse_chn_text(
     """
     fps = check_fps(fps)
     source = TextSource(path, text, record, data_offset)
+    reading = ReadProgress(progress)  # shared by both passes: the fractions never go back
     try:
-        return _parse(source, node, fps, fast=True)
+        return _parse(source, node, fps, True, reading)
     except _RelocateError:
         # A fault inside a segment taken by the fast path: read token by token to say where.
-        return _parse(source, node, fps, fast=False)
+        return _parse(source, node, fps, False, reading)
+
+
+#: Where a chn parse stands (the fraction given to ``progress``) once the text is
+#: parsed and once its numbers are converted; building the channels takes the rest.
+_PROGRESS_PARSED, _PROGRESS_NUMBERS = 0.45, 0.55
 
 
 def _parse(
-    source: TextSource, node: str, fps: float, fast: bool
+    source: TextSource,
+    node: str,
+    fps: float,
+    fast: bool,
+    reading: ReadProgress,
 ) -> tuple[list[HoudiniChannel], list[str]]:
-    raw_channels = _Parser(source, fast).parse()
+    parsing = reading.stage(len(source.text), 0.0, _PROGRESS_PARSED)
+    raw_channels = _Parser(source, fast, parsing).parse()
+    parsing.done()
     all_segments = [seg for raw in raw_channels for seg in raw.segments]
     numbers = _Numbers(source, all_segments)
+    building = reading.stage(len(all_segments), _PROGRESS_NUMBERS, 1.0)
+    building.at(0)  # the numbers are converted
     channels: list[HoudiniChannel] = []
     warnings: list[str] = []
     names: set[str] = set()
@@ -620,6 +642,8 @@ def _parse(
         n = len(raw.segments)
         channels.append(_build_channel(raw, full, node, fps, numbers, first, warnings))
         first += n
+        building.at(first)
+    building.done()
     return channels, warnings
 
 
@@ -775,7 +799,7 @@ def _build_channel(
     return channel
 
 
-def read(path: Path, fps: float | None = None) -> Document:
+def read(path: Path, fps: float | None = None, progress: Progress | None = None) -> Document:
     """Read a bare ``.chn`` file.
 
     Parameters
@@ -785,6 +809,8 @@ def read(path: Path, fps: float | None = None) -> Document:
     fps
         Frame rate for turning the file's seconds into frames.  A bare ``.chn``
         stores none: when not given, 24 is used and the document says so in a warning.
+    progress
+        Called now and then with the fraction read (:func:`curveview.formats.load`).
 
     Raises
     ------
@@ -809,7 +835,7 @@ def read(path: Path, fps: float | None = None) -> Document:
         )
     else:
         rate = check_fps(fps)
-    channels, more = parse_chn_text(text, path=path, node=path.stem, fps=rate)
+    channels, more = parse_chn_text(text, path=path, node=path.stem, fps=rate, progress=progress)
     warnings.extend(more)
     return Document(curves=list(channels), fps=rate, source=path, format="chn", warnings=warnings)
 

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from curveview.document import Document, FormatError
+from curveview.formats._progress import Progress, ReadProgress
 from curveview.formats.chn import parse_chn_text
 from curveview.houdini import HoudiniChannel
 
@@ -251,8 +252,16 @@ def parse_start(text: str, record: Record, path: str | Path) -> dict[str, list[f
     return out
 
 
-def read(path: Path) -> Document:
+def read(path: Path, progress: Progress | None = None) -> Document:
     """Read the animated channels of an uncompressed ``.hip`` archive.
+
+    Parameters
+    ----------
+    path
+        The archive.
+    progress
+        Called now and then with the fraction read (:func:`curveview.formats.load`),
+        in proportion to the bytes of the ``*.chn`` records parsed.
 
     Returns
     -------
@@ -284,10 +293,14 @@ def read(path: Path) -> Document:
                 f"{path.name}: the .start record has no 'fps' line; frames are computed at {fps:g} fps"
             )
     curves: list[HoudiniChannel] = []
-    for record in records:
-        if not record.name.endswith(".chn"):
-            continue
+    chn_records = [record for record in records if record.name.endswith(".chn")]
+    reading = ReadProgress(progress)
+    reading.report(0.0)
+    total, done = max(sum(record.size for record in chn_records), 1), 0
+    for record in chn_records:
         node = record.name[: -len(".chn")]
+        # The record's share of the read; its own parse reports within it.
+        first, done = done / total, done + record.size
         channels, more = parse_chn_text(
             _record_text(view, record, path),
             path=path,
@@ -295,9 +308,11 @@ def read(path: Path) -> Document:
             fps=fps,
             record=record.name,
             data_offset=record.data_offset,
+            progress=None if progress is None else reading.part(first, done / total),
         )
         curves.extend(channels)
         warnings.extend(more)
+    reading.report(1.0)
     if not curves:
         warnings.append(f"{path.name}: no *.chn records; the scene has no animated channels")
     return Document(curves=list(curves), fps=fps, source=path, format="hip", warnings=warnings)
