@@ -1,4 +1,4 @@
-"""Progress of the readers of big files (.ma is tested in test_maya_ascii.py): .anim, .chn, .hip."""
+"""Progress of the readers of big files (.ma is tested in test_maya_ascii.py): .anim, .atom, .chn, .hip."""
 
 from __future__ import annotations
 
@@ -25,6 +25,26 @@ def _anim(tmp_path: Path) -> Path:
     path = tmp_path / "many.anim"
     curves = [long_curve(60, seed=i, name=f"node{i}.translateX") for i in range(40)]
     formats.save(cv.Document(curves=curves, fps=24.0), path)
+    return path
+
+
+def _atom(tmp_path: Path) -> Path:
+    """An ATOM file of 40 dagNodes (the corpus's header, each node one curve of 60 keys)."""
+    from curveview.formats.anim import key_lines
+
+    path = tmp_path / "many.atom"
+    parts = ["atomVersion 1.0;\nmayaVersion 2016;\ntimeUnit film;\nlinearUnit cm;\n"]
+    parts.append("angularUnit deg;\nstartTime 1;\nendTime 400;\n")
+    for i in range(40):
+        parts.append(
+            f"dagNode {{\n  node{i} 1 0;\n  anim translate.translateX translateX 0;\n"
+            "  animData {\n    input time;\n    output linear;\n    weighted 1;\n"
+            "    preInfinity constant;\n    postInfinity constant;\n    keys {\n"
+        )
+        parts.extend(f"      {line.strip()}\n" for line in key_lines(long_curve(60, seed=i)))
+        parts.append("    }\n  }\n}\n")
+    path.write_text("".join(parts))
+    assert len(formats.load(path).curves) == 40
     return path
 
 
@@ -69,7 +89,7 @@ def _check_progress_and_stop(path: Path) -> None:
     assert len(calls) == 4  # nothing ran on after it
 
 
-@pytest.mark.parametrize("make", [_anim, _chn], ids=["anim", "chn"])
+@pytest.mark.parametrize("make", [_anim, _atom, _chn], ids=["anim", "atom", "chn"])
 def test_a_big_text_read_reports_its_progress_and_can_be_stopped(
     tmp_path: Path, make: Callable[[Path], Path]
 ) -> None:

@@ -623,9 +623,9 @@ _HEADER_WORDS = (
 )
 
 
-#: Where an ``.anim`` read stands (the fraction given to ``progress``) once its
-#: statements are split and once its key blocks are parsed (building the curves is the rest).
-_PROGRESS_STRUCTURE, _PROGRESS_BLOCKS = 0.02, 0.85
+#: Where an ``.anim`` (or ``.atom``) read stands (the fraction given to ``progress``) once
+#: its statements are split and once its key blocks are parsed (building the curves is the rest).
+PROGRESS_STRUCTURE, PROGRESS_BLOCKS = 0.02, 0.85
 
 
 def read(path: Path, progress: Progress | None = None) -> Document:
@@ -656,7 +656,7 @@ def read(path: Path, progress: Progress | None = None) -> Document:
         reading.report(0.0)
         items = parse_structure(src)
         # The key blocks take most of a read; the curves are built from them at the end.
-        blocks = reading.stage(len(src.data), _PROGRESS_STRUCTURE, _PROGRESS_BLOCKS)
+        blocks = reading.stage(len(src.data), PROGRESS_STRUCTURE, PROGRESS_BLOCKS)
         blocks.at(0)
         warnings: list[str] = []
         header: dict[str, tuple[list[str], int]] = {}
@@ -965,6 +965,8 @@ def write(document: Document, path: Path) -> None:
 
 __all__ = [
     "INFINITY_WORDS",
+    "PROGRESS_BLOCKS",
+    "PROGRESS_STRUCTURE",
     "TANGENT_WORDS",
     "Block",
     "CurveData",

@@ -26,7 +26,10 @@ from pathlib import Path
 from typing import Any
 
 from curveview.document import Document, FormatError
+from curveview.formats._progress import Progress, ReadProgress
 from curveview.formats.anim import (
+    PROGRESS_BLOCKS,
+    PROGRESS_STRUCTURE,
     Block,
     CurveData,
     Statement,
@@ -55,13 +58,15 @@ _HEADER_WORDS = frozenset(
 _NODE_BLOCKS = ("dagNode", "node")
 
 
-def read(path: Path) -> Document:
+def read(path: Path, progress: Progress | None = None) -> Document:
     """Read the animation curves of a Maya ``.atom`` file.
 
     Parameters
     ----------
     path
         The file.
+    progress
+        Called now and then with the fraction read (:func:`curveview.formats.load`).
 
     Returns
     -------
@@ -75,8 +80,12 @@ def read(path: Path) -> Document:
     """
     path = Path(path)
     src = Source(path, read_source(path, "a Maya .atom file"))
+    reading = ReadProgress(progress)
     with paused_gc():
+        reading.report(0.0)
         items = parse_structure(src)
+        nodes = reading.stage(len(src.data), PROGRESS_STRUCTURE, PROGRESS_BLOCKS)
+        nodes.at(0)
         warnings: list[str] = []
         header: dict[str, tuple[list[str], int]] = {}
         skipped_blocks: dict[str, int] = {}
@@ -108,6 +117,7 @@ def read(path: Path) -> Document:
             kind = item.header[0] if item.header else ""
             if kind in _NODE_BLOCKS and len(item.header) == 1:
                 _read_node(src, item, units_read[1], curves, statics, warnings)
+                nodes.at(item.pos)
             else:
                 skipped_blocks[kind or "{ }"] = skipped_blocks.get(kind or "{ }", 0) + 1
         if units_read is None:
@@ -125,10 +135,12 @@ def read(path: Path) -> Document:
         if statics:
             shown = ", ".join(statics[:6]) + (", ..." if len(statics) > 6 else "")
             warnings.append(f"{len(statics)} static (unanimated) channel(s) skipped: {shown}")
+        nodes.done()
         try:
             maya_curves = build_curves(curves, fps)
         except ValueError as error:  # pragma: no cover - parse_anim_data checks keys first
             raise FormatError(path, str(error)) from error
+        reading.report(1.0)
     return Document(
         curves=list(maya_curves),
         fps=fps,
