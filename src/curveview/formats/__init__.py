@@ -145,9 +145,9 @@ def load(
         formats that store their own.
     progress
         Called now and then with the fraction read, by the formats whose files
-        get big (:func:`reader_reports_progress`; Maya ASCII, .anim, .atom, .chn, .hip); ignored by the
-        others.  An exception it raises stops the read and is raised from here
-        unchanged (a way to cancel).
+        get big (:func:`reader_reports_progress`: ``.ma``, ``.anim``, ``.atom``,
+        ``.chn``, ``.hip``); ignored by the others.  An exception it raises
+        stops the read and is raised from here unchanged (a way to cancel).
 
     Raises
     ------
