@@ -35,7 +35,7 @@ from PySide6.QtWidgets import (
 
 from curveview.gui import theme
 from curveview.gui.model import EditorModel
-from curveview.gui.state import RECONSTRUCTED_CODES, source_kind
+from curveview.gui.state import EXACT_TEXT, reason_text, segment_text, source_kind
 
 _ROOT = QModelIndex()  # the invisible root, as Qt's default parent
 
@@ -262,7 +262,11 @@ class ReportModel(QAbstractTableModel):
     def data(
         self, index: QModelIndex | QPersistentModelIndex, role: int = Qt.ItemDataRole.DisplayRole
     ) -> Any:
-        """Segment fields; non-exact rows in the difference colour."""
+        """Segment fields and its reasons in words; non-exact rows in the difference colour.
+
+        The tooltip of every cell is the segment's whole text, as the strip's
+        tooltip gives it.
+        """
         if not index.isValid():
             return None
         seg = self.segments[index.row()]
@@ -282,21 +286,14 @@ class ReportModel(QAbstractTableModel):
                 return "n/a" if not math.isfinite(seg.max_abs_error) else f"{seg.max_abs_error:.3g}"
             if col == 5:
                 return f"{seg.at_frame:g}"
-            return "; ".join(_reason_label(r) for r in seg.reasons) or "exact"
+            return "  ·  ".join(reason_text(r) for r in seg.reasons) or EXACT_TEXT
         if role == Qt.ItemDataRole.ForegroundRole and not seg.exact:
-            return QColor("#F08A4B")
-        if role == Qt.ItemDataRole.ToolTipRole and col == 6:
-            return "\n".join(f"{_reason_label(r)}: {r.message}" for r in seg.reasons) or "exact"
+            return QColor(theme.DIFF_TEXT)
+        if role == Qt.ItemDataRole.ToolTipRole:
+            return segment_text(seg)
         if role == Qt.ItemDataRole.UserRole:
             return seg
         return None
-
-
-def _reason_label(reason: Any) -> str:
-    tag = "" if not reason.exact else " (exact)"
-    if reason.code in RECONSTRUCTED_CODES or "reconstructed" in reason.message:
-        tag += " [reconstructed]"
-    return f"{reason.code}{tag}"
 
 
 class ReportDock(QDockWidget):
@@ -313,6 +310,8 @@ class ReportDock(QDockWidget):
         self.view.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
         self.view.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.view.verticalHeader().hide()
+        # A reason is one line, cut short with "…" when the dock is narrow; its tooltip has it whole.
+        self.view.setWordWrap(False)
         self.view.horizontalHeader().setStretchLastSection(True)
         self.view.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
         for col, width in enumerate((84, 90, 70, 88, 70, 70)):

@@ -141,6 +141,8 @@ class EditorModel(QObject):
         self.non_weighted: NonWeighted = "default_accel"
         self._merge_counter = 0
         self._merge: int | None = None
+        #: The state whose comparison the views were last given (reportReady).
+        self._announced: CurveState | None = None
         self._idle = QTimer(self)
         self._idle.setSingleShot(True)
         self._idle.setInterval(IDLE_MS)
@@ -208,6 +210,8 @@ class EditorModel(QObject):
         self.selection = frozenset()
         self.currentChanged.emit(index)
         self.selectionChanged.emit()
+        self._announce_report(compute=False)
+        self._idle.start()
 
     def set_selection(self, keys: Any) -> None:
         """Select key indices of the current curve."""
@@ -252,6 +256,8 @@ class EditorModel(QObject):
                 self.selection = frozenset(k for k in self.selection if k < state.n_keys)
                 self.selectionChanged.emit()
             self.curveChanged.emit(index, dirty)
+        # An undo or redo comes back to a state whose comparison is known: shown at once.
+        self._announce_report(compute=False)
         self._idle.start()
 
     def _apply_sources(self, sources: dict[int, Curve], fps: float) -> None:
@@ -265,11 +271,24 @@ class EditorModel(QObject):
 
     def _on_idle(self) -> None:
         # Also while a drag pauses: the comparison catches up, the drag goes on.
-        state = self.state()
-        if state is not None and not state.report_ready:
-            _ = state.report
-            self.reportReady.emit(self.current)
+        self._announce_report(compute=True)
         self.idle.emit()
+
+    def _announce_report(self, compute: bool) -> None:
+        """Emit reportReady for the current state unless the views have its comparison already.
+
+        ``compute`` computes the comparison if it is not yet known; without it,
+        only a known one is announced (a state come back to by undo, a curve
+        shown again).
+        """
+        state = self.state()
+        if state is None or state is self._announced:
+            return
+        if not state.report_ready and not compute:
+            return
+        _ = state.report
+        self._announced = state
+        self.reportReady.emit(self.current)
 
     def flush(self) -> None:
         """Do the deferred work now (the comparison report); tests and screenshots call it."""

@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from curveview import bridge
-from curveview.bridge import SegmentReport, compare, evaluate_both, to_houdini, to_maya
+from curveview.bridge import Reason, SegmentReport, compare, evaluate_both, to_houdini, to_maya
 from curveview.convert import houdini_to_maya, maya_to_houdini
 from curveview.houdini import (
     APPROXIMATE_FUNCTIONS,
@@ -605,13 +605,26 @@ def segment_text(seg: SegmentReport) -> str:
         else "no frame here where both are evaluated: nothing to compare",
     ]
     if not seg.reasons:
-        lines.append("exact: the seed's conversion gives the same curve")
-    for r in seg.reasons:
-        tag = "exact" if r.exact else "NOT exact"
-        if r.code in RECONSTRUCTED_CODES or "reconstructed" in r.message:
-            tag += ", reconstructed"
-        lines.append(f"• [{tag}] {r.code}: {r.message}")
+        lines.append(EXACT_TEXT)
+    lines += [f"• {reason_text(r)}" for r in seg.reasons]
     return "\n".join(lines)
+
+
+#: What a segment without reasons says.
+EXACT_TEXT = "exact: the seed's conversion gives the same curve"
+
+
+def reason_tag(reason: Reason) -> str:
+    """``exact`` or ``NOT exact``, with ``, reconstructed`` when the case rests on a reconstructed rule."""
+    tag = "exact" if reason.exact else "NOT exact"
+    if reason.code in RECONSTRUCTED_CODES or "reconstructed" in reason.message:
+        tag += ", reconstructed"
+    return tag
+
+
+def reason_text(reason: Reason) -> str:
+    """One reason on one line: ``[NOT exact] stepnext_span: frames 25-31: ...``."""
+    return f"[{reason_tag(reason)}] {reason.code}: {reason.message}"
 
 
 # -- building -----------------------------------------------------------------------

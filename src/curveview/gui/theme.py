@@ -16,6 +16,7 @@ from PySide6.QtWidgets import QApplication
 MAYA = "#E69F00"  # Okabe–Ito orange
 HOUDINI = "#56B4E9"  # Okabe–Ito sky blue
 DIFF = "#D55E00"  # Okabe–Ito vermillion
+DIFF_TEXT = "#F08A4B"  # the difference colour lightened, for text (the Differences rows)
 SELECT = "#F0E442"  # Okabe–Ito yellow
 KEY = "#F4F4F4"
 INACTIVE = "#8A8A8A"  # handles that do not shape the curve (step, linear spans)
