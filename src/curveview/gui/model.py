@@ -162,6 +162,7 @@ class EditorModel(QObject):
         self.documentReset.emit()
         self.currentChanged.emit(self.current)
         self.selectionChanged.emit()
+        self._views_changed()
 
     def current_document(self) -> Document:
         """The document with its curves as edited (source curves, in order)."""
@@ -210,8 +211,7 @@ class EditorModel(QObject):
         self.selection = frozenset()
         self.currentChanged.emit(index)
         self.selectionChanged.emit()
-        self._announce_report(compute=False)
-        self._idle.start()
+        self._views_changed()
 
     def set_selection(self, keys: Any) -> None:
         """Select key indices of the current curve."""
@@ -235,7 +235,7 @@ class EditorModel(QObject):
         self.optionsChanged.emit()
         if self.current >= 0:
             self.curveChanged.emit(self.current, None)
-        self._idle.start()
+        self._views_changed()
 
     # -- applying commands (called by commands only) -------------------------------------
 
@@ -256,9 +256,7 @@ class EditorModel(QObject):
                 self.selection = frozenset(k for k in self.selection if k < state.n_keys)
                 self.selectionChanged.emit()
             self.curveChanged.emit(index, dirty)
-        # An undo or redo comes back to a state whose comparison is known: shown at once.
-        self._announce_report(compute=False)
-        self._idle.start()
+        self._views_changed()
 
     def _apply_sources(self, sources: dict[int, Curve], fps: float) -> None:
         for i, curve in sources.items():
@@ -267,12 +265,25 @@ class EditorModel(QObject):
         self.document.fps = fps
         if self.current in sources:
             self.curveChanged.emit(self.current, None)
-        self._idle.start()
+        self._views_changed()
 
     def _on_idle(self) -> None:
         # Also while a drag pauses: the comparison catches up, the drag goes on.
         self._announce_report(compute=True)
         self.idle.emit()
+
+    def _views_changed(self) -> None:
+        """The views were given another current state (an edit, an undo, a curve switch...).
+
+        Its comparison is announced at once when it is known (a state come
+        back to by undo or redo, a curve shown again), otherwise when edits
+        pause.  Forgetting what was announced before matters: after an edit
+        the views show the new state provisionally, and an undo back to the
+        state announced earlier must announce it again.
+        """
+        self._announced = None
+        self._announce_report(compute=False)
+        self._idle.start()
 
     def _announce_report(self, compute: bool) -> None:
         """Emit reportReady for the current state unless the views have its comparison already.
