@@ -1128,3 +1128,29 @@ def test_the_cursor_readout_says_why_houdini_has_no_value(window: MainWindow) ->
     QApplication.processEvents()
     assert "nothing to compare" in window.strip.header.text()
     assert "Houdini not evaluated (an expression)" in window.strip.readout.text()
+
+
+def test_a_key_typed_into_the_view_from_outside_it_is_drawn(window: MainWindow) -> None:
+    """The plots keep the visible keys between edits; a key moved into the view must join them."""
+    window.frame_range(0.0, 20.0)
+    QApplication.processEvents()
+    state = window.model.state()
+    outside = int(np.searchsorted(state.frames, 24.0))  # the demo's key at frame 25
+    for plot in (window.maya_plot, window.houdini_plot):
+        assert state.frames[outside] not in plot.keys.data()[0].tolist()
+    window.model.set_number(outside, "frame", "20")
+    QApplication.processEvents()
+    state = window.model.state()
+    assert state.frames[outside] == 20.0
+    (x0, x1), _ = window.maya_plot.vb.viewRange()
+    assert x0 < 20.0 < x1
+    for plot in (window.maya_plot, window.houdini_plot):
+        x, y = plot.keys.data()
+        assert (20.0, float(plot.key_values(state)[outside])) in set(
+            zip(x.tolist(), y.tolist(), strict=True)
+        ), plot.package
+    # And a key typed out of the view is no longer among the drawn ones.
+    window.model.set_number(outside, "frame", "30")
+    QApplication.processEvents()
+    for plot in (window.maya_plot, window.houdini_plot):
+        assert 30.0 not in plot.keys.data()[0].tolist(), plot.package

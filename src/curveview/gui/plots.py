@@ -173,6 +173,9 @@ class Geometry:
     crowd: int = -1  # _crowding(key_px), computed on first use (-1: not yet)
     # Houdini: the value arriving at each key (a second marker where it differs); Maya: key_y.
     key_in_y: FloatArray = field(default_factory=lambda: np.zeros(0))
+    # The frames whose keys count as visible (the view and a margin): ``keys`` are those.
+    window_lo: float = -math.inf
+    window_hi: float = math.inf
 
 
 class HoudiniTimeAxis(Axis):
@@ -583,8 +586,9 @@ class CurvePlot(pg.PlotWidget):
         rect = self.vb.viewRect()
         margin = 0.1 * rect.width()
         frames = state.frames
-        i0 = int(np.searchsorted(frames, rect.left() - margin, side="left"))
-        i1 = int(np.searchsorted(frames, rect.right() + margin, side="right"))
+        window_lo, window_hi = rect.left() - margin, rect.right() + margin
+        i0 = int(np.searchsorted(frames, window_lo, side="left"))
+        i1 = int(np.searchsorted(frames, window_hi, side="right"))
         keys = np.arange(i0, i1, dtype=np.intp)
         key_x = frames[keys]
         key_y = self.key_values(state)[keys]
@@ -622,15 +626,30 @@ class CurvePlot(pg.PlotWidget):
             shown=shown,
             selected_keys=selected,
             key_in_y=key_in_y,
+            window_lo=window_lo,
+            window_hi=window_hi,
         )
 
     def _geometry_valid(self, geo: Geometry, state: CurveState) -> bool:
-        """Whether cached screen positions still hold (same view, selection and key count)."""
-        return (
+        """Whether cached screen positions still hold.
+
+        The same view, selection and key count, and the same keys visible: an
+        edit that moves a key into the view or out of it (a typed frame, a key
+        dragged past the view's margin) needs the visible keys found again.
+        """
+        if not (
             geo.n_keys == state.n_keys
             and geo.selection == self.model.selection
             and geo.vm == self.view_map()
-        )
+        ):
+            return False
+        frames = state.frames
+        i0 = int(frames.searchsorted(geo.window_lo, side="left"))
+        i1 = int(frames.searchsorted(geo.window_hi, side="right"))
+        keys = geo.keys
+        if keys.size == 0:
+            return i0 == i1
+        return i0 == int(keys[0]) and i1 == int(keys[-1]) + 1
 
     def _update_geometry(
         self, geo: Geometry, state: CurveState, changed: tuple[int, int]
