@@ -37,6 +37,12 @@ STEPS = st.one_of(
     st.tuples(st.just("redo")),
     st.tuples(st.just("curve"), st.integers(0, len(DOCUMENT.curves) - 1)),
     st.tuples(st.just("non_weighted"), st.sampled_from(["default_accel", "seed"])),
+    st.tuples(st.just("select"), st.lists(st.integers(0, 30), max_size=4)),
+    st.tuples(st.just("view"), st.floats(-40.0, 90.0), st.floats(0.5, 120.0)),
+    st.tuples(st.just("frame_all")),
+    st.tuples(st.just("handles"), st.sampled_from(["auto", "all", "selected"])),
+    st.tuples(st.just("axis"), st.sampled_from(["seconds", "frames"])),
+    st.tuples(st.just("resize"), st.integers(900, 1600), st.integers(640, 1000)),
 )
 
 
@@ -51,6 +57,17 @@ def _step(window: MainWindow, step: tuple) -> None:  # type: ignore[type-arg]
         model.set_current(step[1])
     elif kind == "non_weighted":
         model.set_non_weighted(step[1])
+    elif kind == "select":
+        n = model.state().n_keys  # type: ignore[union-attr]
+        model.set_selection({row % n for row in step[1]})
+    elif kind == "view":
+        window.frame_range(step[1], step[1] + step[2])
+    elif kind == "frame_all":
+        window.frame_all()
+    elif kind in ("handles", "axis"):
+        window._set_option({"handles": "handles", "axis": "houdini_axis"}[kind], step[1])
+    elif kind == "resize":
+        window.resize(step[1], step[2])
     else:
         try:
             _apply(model, step)
@@ -90,6 +107,30 @@ def check_views(window: MainWindow) -> None:
         (x0, x1), (y0, y1) = plot.vb.viewRange()
         inside = (frames > x0) & (frames < x1) & (values > y0) & (values < y1)
         assert set(zip(frames[inside].tolist(), values[inside].tolist(), strict=True)) <= drawn
+        # The drawn handles are where the state's tangents put them now.
+        geometry = plot.geometry()
+        hx, hy = plot.handles.data()
+        if geometry is None:
+            assert hx.size == 0
+            continue
+        assert _same(hx, geometry.handle_x) and _same(hy, geometry.handle_y), plot.package
+        keys_shown, side = geometry.handle_key, geometry.handle_side
+        offsets = state.maya_handles() if plot.package == "maya" else state.houdini_handles()
+        dx = np.where(side == 0, offsets[0][keys_shown], offsets[2][keys_shown])
+        dy = np.where(side == 0, offsets[1][keys_shown], offsets[3][keys_shown])
+        anchor = np.where(
+            side == 0 if plot.package != "maya" else np.zeros(side.shape, bool),
+            state.h_in_values[keys_shown],
+            values[keys_shown],
+        )
+        true = ~geometry.handle_lengthened
+        assert np.allclose(hx[true] - frames[keys_shown][true], dx[true], rtol=1e-9, atol=1e-9)
+        assert np.allclose(hy[true] - anchor[true], dy[true], rtol=1e-9, atol=1e-9)
+        # The selected keys' handles are always among them.
+        selected = sorted(model.selection)
+        for key in selected:
+            if inside[key]:
+                assert key in set(keys_shown.tolist()), (plot.package, key)
     # The strip's line is the difference of those samples.
     x, y = window.strip.drawn()
     assert _same(x, sampler.x) and _same(y, np.abs(maya - houdini))
