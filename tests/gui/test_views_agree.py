@@ -16,8 +16,10 @@ import os
 
 import numpy as np
 import pytest
+from guihelpers import drag
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from PySide6.QtCore import QPoint
 from PySide6.QtWidgets import QApplication
 from test_model_fuzz import DOCUMENTS, EDITS, _apply
 
@@ -43,6 +45,14 @@ STEPS = st.one_of(
     st.tuples(st.just("handles"), st.sampled_from(["auto", "all", "selected"])),
     st.tuples(st.just("axis"), st.sampled_from(["seconds", "frames"])),
     st.tuples(st.just("resize"), st.integers(900, 1600), st.integers(640, 1000)),
+    st.tuples(
+        st.just("mouse"),
+        st.sampled_from(["maya", "houdini"]),
+        st.integers(0, 30),
+        st.sampled_from(["key", "in", "out"]),
+        st.integers(-300, 300),
+        st.integers(-300, 300),
+    ),
 )
 
 
@@ -68,6 +78,21 @@ def _step(window: MainWindow, step: tuple) -> None:  # type: ignore[type-arg]
         window._set_option({"handles": "handles", "axis": "houdini_axis"}[kind], step[1])
     elif kind == "resize":
         window.resize(step[1], step[2])
+    elif kind == "mouse":
+        # A real drag of a key or a handle in one plot, in a few moves.
+        plot = window.maya_plot if step[1] == "maya" else window.houdini_plot
+        state = model.state()
+        assert state is not None
+        key = step[2] % state.n_keys
+        model.set_selection({key})
+        QApplication.processEvents()
+        where = plot.key_scene_pos(key) if step[3] == "key" else plot.handle_scene_pos(key, step[3])
+        if where is None:
+            return
+        start = plot.mapFromScene(where)
+        if not plot.viewport().rect().contains(start):
+            return
+        drag(plot, start, start + QPoint(step[4], step[5]), steps=4)
     else:
         try:
             _apply(model, step)
@@ -123,7 +148,15 @@ def check_views(window: MainWindow) -> None:
             state.h_in_values[keys_shown],
             values[keys_shown],
         )
-        true = ~geometry.handle_lengthened
+        # (Where the numbers are within screen reach: a value of 1e308 is accepted, but no
+        # screen mapping keeps its handle's offset.)
+        true = (
+            ~geometry.handle_lengthened
+            & (np.abs(anchor) < 1e9)
+            & (np.abs(frames[keys_shown]) < 1e9)
+            & np.isfinite(hx)
+            & np.isfinite(hy)
+        )
         assert np.allclose(hx[true] - frames[keys_shown][true], dx[true], rtol=1e-9, atol=1e-9)
         assert np.allclose(hy[true] - anchor[true], dy[true], rtol=1e-9, atol=1e-9)
         # The selected keys' handles are always among them.
@@ -196,6 +229,11 @@ def views_window(qapp):  # type: ignore[no-untyped-def]
 )
 def test_every_view_shows_the_model_after_any_steps(views_window: MainWindow, steps: list) -> None:  # type: ignore[type-arg]
     window = views_window
+    # Each example starts from the same window: size and options as at first.
+    window.resize(1400, 900)
+    window._set_option("handles", "auto")
+    window._set_option("houdini_axis", "seconds")
+    window.model.set_non_weighted("default_accel")
     window.load_document(DOCUMENT, None)
     QApplication.processEvents()
     for step, pause in steps:
