@@ -23,6 +23,7 @@ from PySide6.QtCore import QPoint
 from PySide6.QtWidgets import QApplication
 from test_model_fuzz import DOCUMENTS, EDITS, _apply
 
+from curveview.demo import long_curve
 from curveview.document import Document
 from curveview.gui.docks import curve_list_label
 from curveview.gui.model import EditError
@@ -30,8 +31,13 @@ from curveview.gui.state import reason_text
 from curveview.gui.table import FIELDS, cell_text, column_of
 from curveview.gui.window import MainWindow
 
-#: The three fuzz curves in one document, so that switching curves is one of the steps.
-DOCUMENT = Document(curves=[d.curves[0] for d in DOCUMENTS], fps=24.0, format="test")
+#: The three fuzz curves and a long one (crowded keys, handles of the selected keys only,
+#: decimated lines when zoomed out) in one document, so that switching curves is a step.
+DOCUMENT = Document(
+    curves=[*(d.curves[0] for d in DOCUMENTS), long_curve(300, 5, name="long")],
+    fps=24.0,
+    format="test",
+)
 
 STEPS = st.one_of(
     EDITS,
