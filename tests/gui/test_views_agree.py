@@ -196,6 +196,19 @@ def check_views(window: MainWindow) -> None:
         for field in FIELDS:
             shown = table.index(row, column_of(field)).data()
             assert shown == cell_text(state, row, field), (row, field)
+    # The cursor readout: both values at the cursor, evaluated now.
+    cursor = window.cursor_frame
+    m, h = state.evaluate(np.array([cursor]))
+    readout = window.strip.readout.text()
+    if math.isfinite(m[0]) and math.isfinite(h[0]):
+        assert f"cursor frame {cursor:.6g}:" in readout
+        assert f"Maya {m[0]:.6g}" in readout and f"Houdini {h[0]:.6g}" in readout, readout
+    # The status bar's summary and the title's unsaved mark.
+    info = window.info.text()
+    assert f" · {state.n_keys} keys · {state.fps:g} fps" in info, info
+    assert f" · {'weighted' if state.maya.weighted else 'non-weighted'} · " in info
+    assert (f" · {len(model.selection)} selected" in info) == bool(model.selection)
+    assert window.isWindowModified() == model.is_dirty
     # The controls and the curve list.
     assert window.fps_combo.currentData() == state.fps or state.fps not in [
         window.fps_combo.itemData(i) for i in range(window.fps_combo.count())
