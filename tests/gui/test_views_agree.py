@@ -110,8 +110,13 @@ def _same(a: np.ndarray, b: np.ndarray) -> bool:
     return a.shape == b.shape and bool(np.all((a == b) | (np.isnan(a) & np.isnan(b))))
 
 
-def check_views(window: MainWindow) -> None:
-    """Every view against the model's current state (after a pause)."""
+def check_views(window: MainWindow, paused: bool = True) -> None:
+    """Every view against the model's current state.
+
+    Without a pause (``paused=False``) the views that wait for one are left
+    out: the comparison's header, shading and rows, the cursor readout and
+    the status summary.  Everything else must be exact after every step.
+    """
     model = window.model
     state = model.state()
     assert state is not None
@@ -173,6 +178,30 @@ def check_views(window: MainWindow) -> None:
     # The strip's line is the difference of those samples.
     x, y = window.strip.drawn()
     assert _same(x, sampler.x) and _same(y, np.abs(maya - houdini))
+    # The table: every cell as the state gives it.
+    table = window.table.table_model
+    assert table.rowCount() == state.n_keys
+    for row in range(state.n_keys):
+        for field in FIELDS:
+            shown = table.index(row, column_of(field)).data()
+            assert shown == cell_text(state, row, field), (row, field)
+    # The controls and the curve list.
+    assert window.fps_combo.currentData() == state.fps or state.fps not in [
+        window.fps_combo.itemData(i) for i in range(window.fps_combo.count())
+    ]
+    if state.kind == "maya":
+        assert window.weighted_box.isChecked() == state.maya.weighted
+        assert window.pre_combo.currentText() == state.maya.pre_infinity
+        assert window.post_combo.currentText() == state.maya.post_infinity
+    else:
+        assert window.pre_combo.currentText() == state.houdini.before
+        assert window.post_combo.currentText() == state.houdini.after
+    assert window.non_weighted_combo.currentData() == model.non_weighted
+    label = curve_list_label(state.name, state.n_keys)
+    assert window.curve_dock.list_model.row_of(model.current).data() == label
+
+    if not paused:
+        return
     # The strip and the Differences dock: the state's own comparison.
     report = state.report
     shaded = [
@@ -189,13 +218,6 @@ def check_views(window: MainWindow) -> None:
     for r, segment in enumerate(report.segments):
         text = rows.index(r, 6).data()
         assert all(reason_text(reason) in text for reason in segment.reasons), (r, text)
-    # The table: every cell as the state gives it.
-    table = window.table.table_model
-    assert table.rowCount() == state.n_keys
-    for row in range(state.n_keys):
-        for field in FIELDS:
-            shown = table.index(row, column_of(field)).data()
-            assert shown == cell_text(state, row, field), (row, field)
     # The cursor readout: both values at the cursor, evaluated now.
     cursor = window.cursor_frame
     m, h = state.evaluate(np.array([cursor]))
@@ -209,20 +231,6 @@ def check_views(window: MainWindow) -> None:
     assert f" · {'weighted' if state.maya.weighted else 'non-weighted'} · " in info
     assert (f" · {len(model.selection)} selected" in info) == bool(model.selection)
     assert window.isWindowModified() == model.is_dirty
-    # The controls and the curve list.
-    assert window.fps_combo.currentData() == state.fps or state.fps not in [
-        window.fps_combo.itemData(i) for i in range(window.fps_combo.count())
-    ]
-    if state.kind == "maya":
-        assert window.weighted_box.isChecked() == state.maya.weighted
-        assert window.pre_combo.currentText() == state.maya.pre_infinity
-        assert window.post_combo.currentText() == state.maya.post_infinity
-    else:
-        assert window.pre_combo.currentText() == state.houdini.before
-        assert window.post_combo.currentText() == state.houdini.after
-    assert window.non_weighted_combo.currentData() == model.non_weighted
-    label = curve_list_label(state.name, state.n_keys)
-    assert window.curve_dock.list_model.row_of(model.current).data() == label
 
 
 @pytest.fixture(scope="module")
@@ -261,7 +269,7 @@ def test_every_view_shows_the_model_after_any_steps(views_window: MainWindow, st
         if pause:
             window.model.flush()
             QApplication.processEvents()
-            check_views(window)
+        check_views(window, paused=pause)
     window.model.flush()
     QApplication.processEvents()
     check_views(window)
