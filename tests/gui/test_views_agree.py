@@ -197,6 +197,10 @@ def check_views(window: MainWindow, paused: bool = True) -> None:
         assert window.pre_combo.currentText() == state.houdini.before
         assert window.post_combo.currentText() == state.houdini.after
     assert window.non_weighted_combo.currentData() == model.non_weighted
+    # The Houdini time axis counts seconds at the curve's rate: (F - 1) / fps.
+    axis = window.houdini_plot.time_axis
+    assert axis is not None and axis.fps == state.fps
+    assert axis.mode == window.options.houdini_axis
     label = curve_list_label(state.name, state.n_keys)
     assert window.curve_dock.list_model.row_of(model.current).data() == label
 
