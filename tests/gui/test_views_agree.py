@@ -51,6 +51,10 @@ STEPS = st.one_of(
     st.tuples(st.just("handles"), st.sampled_from(["auto", "all", "selected"])),
     st.tuples(st.just("axis"), st.sampled_from(["seconds", "frames"])),
     st.tuples(st.just("resize"), st.integers(900, 1600), st.integers(640, 1000)),
+    st.tuples(st.just("reload")),
+    st.tuples(
+        st.just("fps_typed"), st.sampled_from(["30", "ntsc", "pal (25 fps)", "47.952", "0", "x"])
+    ),
     st.tuples(
         st.just("mouse"),
         st.sampled_from(["maya", "houdini"]),
@@ -82,6 +86,14 @@ def _step(window: MainWindow, step: tuple) -> None:  # type: ignore[type-arg]
         window.frame_all()
     elif kind in ("handles", "axis"):
         window._set_option({"handles": "handles", "axis": "houdini_axis"}[kind], step[1])
+    elif kind == "reload":
+        window.load_document(DOCUMENT, None)
+    elif kind == "fps_typed":
+        try:
+            window.fps_combo.setEditText(step[1])
+            window._fps_typed()
+        except EditError:
+            pass
     elif kind == "resize":
         window.resize(step[1], step[2])
     elif kind == "mouse":
