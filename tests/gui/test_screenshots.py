@@ -9,6 +9,7 @@ from types import ModuleType
 import numpy as np
 import pytest
 from PySide6.QtGui import QImage
+from PySide6.QtWidgets import QApplication
 
 from curveview.gui.app import SCREENSHOT_SIZE
 
@@ -26,7 +27,10 @@ def _script() -> ModuleType:
 
 def _pixels(path: Path) -> np.ndarray:
     image = QImage(str(path)).convertToFormat(QImage.Format.Format_RGB32)
-    assert (image.width(), image.height()) == SCREENSHOT_SIZE, path.name
+    # The window's size in device pixels (a 2x screen gives twice the pixels).
+    ratio = QApplication.primaryScreen().devicePixelRatio()
+    expected = tuple(round(side * ratio) for side in SCREENSHOT_SIZE)
+    assert (image.width(), image.height()) == expected, path.name
     return np.frombuffer(image.constBits(), np.uint8).reshape(image.height(), -1).copy()
 
 
