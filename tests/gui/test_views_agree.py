@@ -30,11 +30,23 @@ from curveview.gui.model import EditError
 from curveview.gui.state import reason_text
 from curveview.gui.table import FIELDS, cell_text, column_of
 from curveview.gui.window import MainWindow
+from curveview.houdini import HoudiniChannel, HoudiniKey
 
-#: The three fuzz curves and a long one (crowded keys, handles of the selected keys only,
-#: decimated lines when zoomed out) in one document, so that switching curves is a step.
+#: The three fuzz curves, a long one (crowded keys, handles of the selected keys only,
+#: decimated lines when zoomed out) and a Houdini channel with untied values and an
+#: expression, in one document, so that switching curves is a step.
+UNTIED = HoudiniChannel(
+    [
+        HoudiniKey(1, 0.0, 0.0, 6.0, 0.3, 0.3, function="bezier()"),
+        HoudiniKey(8, 4.0, 2.0, -1.0, None, None, function="bezier()", in_value=2.5),
+        HoudiniKey(15, 1.0, function="sin($T * 90)"),  # an expression curveview does not evaluate
+        HoudiniKey(22, 3.0, 0.0, 0.0, function="cubic()", in_value=-1.0),
+        HoudiniKey(30, 2.0),
+    ],
+    name="obj/geo1/untied",
+)
 DOCUMENT = Document(
-    curves=[*(d.curves[0] for d in DOCUMENTS), long_curve(300, 5, name="long")],
+    curves=[*(d.curves[0] for d in DOCUMENTS), long_curve(300, 5, name="long"), UNTIED],
     fps=24.0,
     format="test",
 )
@@ -122,6 +134,19 @@ def _same(a: np.ndarray, b: np.ndarray) -> bool:
     return a.shape == b.shape and bool(np.all((a == b) | (np.isnan(a) & np.isnan(b))))
 
 
+def _close(a: np.ndarray, b: np.ndarray) -> bool:
+    """Equal to rounding: a value's last bits depend on the batch it was solved in.
+
+    The sampler re-evaluates only the frames an edit reaches; the kernels solve a
+    few frames from another starting point than many sorted ones, so a spliced
+    sample may differ from a fresh evaluation of all the frames by an ulp or so
+    (``test_state.test_sampler_splice_equals_fresh_samples`` allows 1e-12 too).
+    """
+    return a.shape == b.shape and bool(
+        np.all(np.isclose(a, b, rtol=1e-13, atol=1e-12) | (np.isnan(a) & np.isnan(b)))
+    )
+
+
 def check_views(window: MainWindow, paused: bool = True) -> None:
     """Every view against the model's current state.
 
@@ -132,10 +157,10 @@ def check_views(window: MainWindow, paused: bool = True) -> None:
     model = window.model
     state = model.state()
     assert state is not None
-    # The sampler: both packages, bit for bit as the state evaluates its frames now.
+    # The sampler: both packages as the state evaluates its frames now (to rounding).
     sampler = window.sampler
     maya, houdini = state.evaluate(sampler.x)
-    assert _same(sampler.maya, maya) and _same(sampler.houdini, houdini)
+    assert _close(sampler.maya, maya) and _close(sampler.houdini, houdini)
     for plot, own, other in (
         (window.maya_plot, sampler.maya, sampler.houdini),
         (window.houdini_plot, sampler.houdini, sampler.maya),
@@ -180,8 +205,12 @@ def check_views(window: MainWindow, paused: bool = True) -> None:
             & np.isfinite(hx)
             & np.isfinite(hy)
         )
-        assert np.allclose(hx[true] - frames[keys_shown][true], dx[true], rtol=1e-9, atol=1e-9)
-        assert np.allclose(hy[true] - anchor[true], dy[true], rtol=1e-9, atol=1e-9)
+        # To a millionth of the view: a handle end goes through the view's pixel mapping and
+        # back, which rounds in proportion to the view's span (a thousandth of a pixel).
+        assert np.allclose(
+            hx[true] - frames[keys_shown][true], dx[true], rtol=1e-9, atol=1e-6 * (x1 - x0)
+        )
+        assert np.allclose(hy[true] - anchor[true], dy[true], rtol=1e-9, atol=1e-6 * (y1 - y0))
         # The selected keys' handles are always among them.
         selected = sorted(model.selection)
         for key in selected:
@@ -189,7 +218,7 @@ def check_views(window: MainWindow, paused: bool = True) -> None:
                 assert key in set(keys_shown.tolist()), (plot.package, key)
     # The strip's line is the difference of those samples.
     x, y = window.strip.drawn()
-    assert _same(x, sampler.x) and _same(y, np.abs(maya - houdini))
+    assert _same(x, sampler.x) and _same(y, np.abs(sampler.maya - sampler.houdini))
     # The table: every cell as the state gives it.
     table = window.table.table_model
     assert table.rowCount() == state.n_keys
