@@ -147,3 +147,26 @@ def test_a_curve_shown_again_shows_its_own_comparison(window: MainWindow) -> Non
     QApplication.processEvents()
     assert _shown(window) == first
     _agrees(window)
+
+
+def test_each_state_shown_is_announced_once(window: MainWindow) -> None:
+    """A load, a curve switch and an undo each give the views the comparison once, not twice."""
+    from curveview.demo import demo_document
+
+    announced: list[int] = []
+    window.model.reportReady.connect(announced.append)
+    steps = (
+        lambda: window.load_document(demo_document(), None),
+        lambda: window.model.set_current(1),
+        lambda: window.model.set_current(0),
+        lambda: window.model.set_tangent_type([3], "out", "step"),
+        lambda: window.model.undo_stack.undo(),
+    )
+    for step in steps:
+        announced.clear()
+        step()
+        QApplication.processEvents()
+        window.model.flush()
+        QApplication.processEvents()
+        assert announced == [window.model.current], step
+        _agrees(window)

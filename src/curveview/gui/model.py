@@ -279,10 +279,13 @@ class EditorModel(QObject):
         back to by undo or redo, a curve shown again), otherwise when edits
         pause.  Forgetting what was announced before matters: after an edit
         the views show the new state provisionally, and an undo back to the
-        state announced earlier must announce it again.
+        state announced earlier must announce it again.  A state announced
+        while it was being shown (a curve switch flushes at once) is not
+        announced twice.
         """
-        self._announced = None
-        self._announce_report(compute=False)
+        if self.state() is not self._announced:
+            self._announced = None
+            self._announce_report(compute=False)
         self._idle.start()
 
     def _announce_report(self, compute: bool) -> None:
