@@ -10,6 +10,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import curveview as cv
+from curveview.bridge import ConversionError, pair
 from curveview.demo import demo_curves
 
 FPS_CHOICES = [15.0, 23.976, 24.0, 25.0, 29.97, 30.0, 48.0, 50.0, 60.0, 120.0]
@@ -304,3 +305,78 @@ def test_one_key_expression_channel_has_a_reason() -> None:
     report = cv.compare(curve, channel)
     assert [r.code for r in report.reasons] == ["unevaluated_expression"]
     assert not report.within(1.0)
+
+
+# -- values near the double range ---------------------------------------------------------
+
+
+def _flat(frame: float, value: float) -> cv.MayaKey:
+    return cv.MayaKey(frame, value, in_type="flat", out_type="flat")
+
+
+def test_samples_that_overflow_are_not_compared() -> None:
+    """Frames 1-11 rise from -1e308 to 1e308: 2e308 is beyond the largest double, so both
+    packages give inf or NaN there.  That segment is not exact and the curve is within no
+    tolerance; frames 21-31 (0 to 1) are compared as usual."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        curve = cv.MayaCurve([_flat(1, -1e308), _flat(11, 1e308), _flat(21, 0.0), _flat(31, 1.0)])
+        report = cv.compare(curve, cv.to_houdini(curve))
+    first = report.segments[0]
+    reasons = {r.code: r for r in first.reasons}
+    assert "not_finite" in reasons and not first.exact
+    # 16 samples a frame over frames 1-11 (the grid bridge.comparison_frames documents).
+    assert "in Maya and" in reasons["not_finite"].message
+    assert "of its 160 samples" in reasons["not_finite"].message
+    assert report.segments[2].reasons == ()
+    assert not report.within(math.inf)
+    small = cv.MayaCurve([_flat(1, -1e300), _flat(11, 1e300), _flat(21, 0.0), _flat(31, 1.0)])
+    assert "not_finite" not in [r.code for r in cv.compare(small, cv.to_houdini(small)).reasons]
+
+
+def test_an_infinity_that_overflows_is_not_compared() -> None:
+    """Cycle with offset from 0 to 1e308: the next cycle adds 1e308 to values up to 1e308,
+    and 2e308 is beyond the largest double."""
+    keys = [
+        cv.MayaKey(1, 0.0, in_type="linear", out_type="linear"),
+        cv.MayaKey(101, 1e308, in_type="linear", out_type="linear"),
+    ]
+    curve = cv.MayaCurve(keys, post_infinity="cycle_relative")
+    with np.errstate(over="ignore", invalid="ignore"):
+        report = cv.compare(curve, cv.to_houdini(curve))
+    post = [s for s in report.segments if s.part == "post"]
+    assert post and "not_finite" in [r.code for r in post[0].reasons]
+    assert "in Maya" in next(r.message for r in post[0].reasons if r.code == "not_finite")
+    assert all("not_finite" not in [r.code for r in s.reasons] for s in report.segments[:-1])
+
+
+def test_a_gap_where_houdini_is_not_evaluated_is_no_overflow() -> None:
+    """Houdini values under an expression curveview does not evaluate are NaN by design
+    (a gap): the reason is the expression, not an overflow, also after the last key."""
+    channel = cv.HoudiniChannel(
+        [
+            cv.HoudiniKey(1, 0.0, function="$F * 2"),
+            cv.HoudiniKey(10, 1.0),
+            cv.HoudiniKey(20, 3.0, function="sin($F)"),
+        ],
+        fps=24,
+        after="slope",
+    )
+    report = cv.compare(cv.to_maya(channel), channel)
+    codes = [r.code for r in report.reasons]
+    assert "unevaluated_expression" in codes
+    assert "not_finite" not in codes
+
+
+def test_pair_names_the_curve_that_cannot_be_converted() -> None:
+    """A linear span from 1e308 to -1e308 has no finite slope: the key at frame 10 has no
+    Houdini out-slope."""
+    keys = [
+        cv.MayaKey(f, v, in_type="linear", out_type="linear")
+        for f, v in ((1, 0.0), (10, 1e308), (20, -1e308))
+    ]
+    curve = cv.MayaCurve(keys, name="arm.tx")
+    with np.errstate(over="ignore", invalid="ignore"), pytest.raises(ConversionError) as caught:
+        pair(curve)
+    message = str(caught.value)
+    assert message.startswith("arm.tx cannot be converted to Houdini: key at frame 10:")
+    assert isinstance(caught.value, ValueError)

@@ -896,3 +896,78 @@ def test_missing_xcb_plugin_dependency_is_named(
     status, _, err = run(capsys)
     assert status == 2
     assert "libxcb-icccm.so.4" in one_error_line(err)
+
+
+# -- values near the double range -------------------------------------------------------
+
+
+def _linear_curve(name: str, values: list[float]) -> cv.MayaCurve:
+    keys = [
+        cv.MayaKey(1 + 10 * i, v, in_type="linear", out_type="linear") for i, v in enumerate(values)
+    ]
+    return cv.MayaCurve(keys, name=name)
+
+
+@pytest.fixture()
+def unconvertible_anim(tmp_path: Path) -> Path:
+    """Two curves; the first cannot be converted: the linear span from 1e308 to -1e308 (frames
+    11-21) has no finite slope, so the key at frame 11 has no Houdini out-slope."""
+    path = tmp_path / "huge.anim"
+    curves = [_linear_curve("huge", [0.0, 1e308, -1e308]), _linear_curve("fine", [0.0, 1.0])]
+    cv.save(cv.Document(curves=curves, fps=24.0), path)
+    return path
+
+
+def test_check_names_a_curve_that_cannot_be_converted_and_checks_the_rest(
+    capsys: pytest.CaptureFixture[str], unconvertible_anim: Path
+) -> None:
+    status, out, err = run(capsys, "check", str(unconvertible_anim))
+    assert status == 1  # read, checked, and one curve is not within the tolerance
+    line = one_error_line(err)
+    assert "huge" in line and "cannot be converted to Houdini" in line
+    assert "key at frame 11" in line and "internal error" not in line
+    rows = {row.split()[1]: row for row in out.splitlines()[1:-1]}
+    assert "FAIL" in rows["huge.output"] and "not_convertible" in rows["huge.output"]
+    assert " ok " in rows["fine.output"]
+    assert out.splitlines()[-1].startswith("2 curves in 1 file: 1 within")
+
+    status, out, _ = run(capsys, "check", "--json", str(unconvertible_anim))
+    curves = json.loads(out)["files"][0]["curves"]
+    assert curves[0]["within"] is False and "key at frame 11" in curves[0]["error"]
+    assert curves[1]["within"] is True
+
+
+def test_report_convert_and_render_say_which_curve_cannot_be_converted(
+    capsys: pytest.CaptureFixture[str], unconvertible_anim: Path, tmp_path: Path
+) -> None:
+    status, out, err = run(capsys, "report", str(unconvertible_anim))
+    assert status == 2
+    assert "huge.output: not compared" in out
+    assert "fine.output: largest |Maya - Houdini|" in out  # the rest is still reported
+    assert "cannot be converted to Houdini: key at frame 11" in one_error_line(err)
+    target = tmp_path / "out.chn"
+    status, _, err = run(capsys, "convert", str(unconvertible_anim), str(target))
+    assert status == 2 and not target.exists()
+    line = one_error_line(err)
+    assert str(unconvertible_anim) in line and "huge.output cannot be converted" in line
+
+
+def test_check_of_an_overflowing_curve_warns_nothing_and_says_not_finite(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """Flat keys from -1e308 to 1e308 convert, but their rise, 2e308, overflows: numpy would
+    print overflow warnings; the check says ``not_finite`` instead, once."""
+    import warnings
+
+    flat = [
+        cv.MayaKey(f, v, in_type="flat", out_type="flat")
+        for f, v in ((1, -1e308), (11, 1e308), (21, 0.0))
+    ]
+    path = tmp_path / "overflow.anim"
+    cv.save(cv.Document(curves=[cv.MayaCurve(flat, name="big")], fps=24.0), path)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        status, out, err = run(capsys, "check", str(path))
+    assert [str(w.message) for w in caught] == []
+    assert status == 1 and err == ""
+    assert "DIFF" in out and "not_finite" in out

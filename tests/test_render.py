@@ -102,6 +102,24 @@ def test_render_png_of_a_houdini_channel(tmp_path: Path) -> None:
     assert count_near(rgb, STRIP_SHADE, tolerance=3) > 500
 
 
+def test_render_png_of_keys_near_the_double_range(tmp_path: Path) -> None:
+    """Keys at -1e308 and 1e308: their range, 2e308, is no double.  The picture is drawn on a
+    range a view can hold, the overflowing segment is shaded and the title says why."""
+    keys = [
+        cv.MayaKey(f, v, in_type="flat", out_type="flat")
+        for f, v in ((1, -1e308), (11, 1e308), (21, 0.0), (31, 1.0))
+    ]
+    document = cv.Document(curves=[cv.MayaCurve(keys, name="big")], fps=24.0, format="anim")
+    out = tmp_path / "big.png"
+    with np.errstate(over="ignore", invalid="ignore"):
+        render.render_png(document, out, width=700, height=400)
+        report = cv.compare(document.curves[0], cv.to_houdini(document.curves[0]))
+    assert pixels(out).shape == (400, 700, 3)
+    assert count_near(pixels(out), STRIP_SHADE, tolerance=3) > 500
+    title = render._strip_title(report, 12)
+    assert "values overflow on frames 1–11" in title
+
+
 def test_render_replaces_an_existing_file_atomically(tmp_path: Path) -> None:
     out = tmp_path / "shot.png"
     out.write_bytes(b"old")

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -160,6 +160,54 @@ def to_houdini(
         after=_INFINITY_TO_EXTRAPOLATION[curve.post_infinity],
         name=curve.name,
     )
+
+
+# -- either way ----------------------------------------------------------------------
+
+
+class ConversionError(ValueError):
+    """A curve that cannot be converted: a number the other package cannot hold.
+
+    Values near the double range overflow: a linear span from 1e308 to -1e308
+    has no finite slope, and Houdini keeps slopes as numbers.  The message
+    names the curve and the key.
+    """
+
+
+def pair(
+    curve: MayaCurve | HoudiniChannel,
+    non_weighted: Literal["default_accel", "seed"] = "default_accel",
+) -> tuple[MayaCurve, HoudiniChannel, str]:
+    """The Maya curve and the Houdini channel to compare for ``curve``.
+
+    A Maya curve is converted with :func:`to_houdini`, a Houdini channel with
+    :func:`to_maya`.
+
+    Returns
+    -------
+    tuple
+        ``(maya_curve, houdini_channel, package)`` where ``package`` is the curve's
+        own package, ``"maya"`` or ``"houdini"``.
+
+    Raises
+    ------
+    ConversionError
+        When the conversion gives a number the other package cannot hold.
+    """
+    try:
+        if isinstance(curve, MayaCurve):
+            return curve, to_houdini(curve, non_weighted=non_weighted), "maya"
+        return to_maya(curve), curve, "houdini"
+    except ConversionError:
+        raise
+    except ValueError as error:
+        raise ConversionError(conversion_message(curve, error)) from None
+
+
+def conversion_message(curve: MayaCurve | HoudiniChannel, error: Exception) -> str:
+    """``NAME cannot be converted to Houdini: <why>`` (or to Maya), for ``curve``."""
+    target = "Houdini" if isinstance(curve, MayaCurve) else "Maya"
+    return f"{curve.name or '(unnamed)'} cannot be converted to {target}: {error}"
 
 
 # -- Houdini -> Maya ---------------------------------------------------------------
@@ -392,9 +440,13 @@ class Report:
         return tuple(r for s in self.segments for r in s.reasons)
 
     def within(self, tolerance: float) -> bool:
-        """True when the largest difference is at most ``tolerance`` and no segment is unevaluated."""
-        unevaluated = any(r.code == "unevaluated_expression" for r in self.reasons)
-        return bool(self.max_abs_error <= tolerance) and not unevaluated
+        """True when the largest difference is at most ``tolerance`` and every sample was compared.
+
+        A segment Houdini does not evaluate (an expression), or with samples
+        that are not finite numbers (an overflow), is not within any tolerance.
+        """
+        uncompared = any(r.code in ("unevaluated_expression", "not_finite") for r in self.reasons)
+        return bool(self.max_abs_error <= tolerance) and not uncompared
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON (no sample arrays)."""
@@ -545,7 +597,15 @@ def compare(
     if len(pre_frames):
         mask = all_frames < frames[0]
         segments.append(
-            infinity_segment(-1, all_frames[mask], diff[mask], curve.pre_infinity, channel.before)
+            infinity_segment(
+                -1,
+                all_frames[mask],
+                diff[mask],
+                curve.pre_infinity,
+                channel.before,
+                values=(maya_values[mask], houdini_values[mask]),
+                houdini_gap=_has_gaps(channel) and len(channel.keys) == 1,
+            )
         )
     if n > 1:
         # Per-segment largest difference and its frame, in one vectorised pass:
@@ -560,20 +620,40 @@ def compare(
         positions = np.where(finite_diff == seg_max[span], np.arange(grid.size), grid.size)
         seg_at = grid[np.minimum(np.minimum.reduceat(positions, starts), grid.size - 1)]
         seg_err = np.where(seg_max < 0.0, np.nan, seg_max)
+        inside = slice(first_inside, first_inside + len(frames))
+        maya_bad = np.add.reduceat(~np.isfinite(maya_values[inside]), starts)
+        houdini_bad = np.add.reduceat(~np.isfinite(houdini_values[inside]), starts)
+        samples = np.diff(np.append(starts, grid.size))
         shortcut = _animx_thirds_shortcut(curve)
         detail = (
             _segments_needing_detail(curve, channel, keys_match, shortcut)
             | (seg_err > tolerance)
             | np.isnan(seg_err)
+            | (maya_bad > 0)
+            | (houdini_bad > 0)
         )
         kinds = curve.span_kinds
         functions = [k.function for k in channel.keys] if keys_match else ["?"] * n
         for i in range(n - 1):
             err_i, at_i = float(seg_err[i]), float(seg_at[i])
             if detail[i]:
-                segments.append(
-                    _curve_segment(curve, channel, i, err_i, at_i, keys_match, tolerance, shortcut)
+                segment = _curve_segment(
+                    curve, channel, i, err_i, at_i, keys_match, tolerance, shortcut
                 )
+                gap = (
+                    any(r.code == "unevaluated_expression" for r in segment.reasons)
+                    or (not keys_match and _has_gaps(channel))
+                    or (i == n - 2 and channel.last_expression_unevaluated)  # at the last key
+                )
+                reason = not_finite_reason(
+                    f"frames {segment.start_frame:g}-{segment.end_frame:g}",
+                    int(samples[i]),
+                    int(maya_bad[i]),
+                    0 if gap else int(houdini_bad[i]),
+                )
+                if reason is not None:
+                    segment = replace(segment, reasons=(*segment.reasons, reason))
+                segments.append(segment)
             else:
                 segments.append(
                     SegmentReport(
@@ -609,7 +689,13 @@ def compare(
         mask = all_frames > frames[-1]
         segments.append(
             infinity_segment(
-                max(n - 1, 0), all_frames[mask], diff[mask], curve.post_infinity, channel.after
+                max(n - 1, 0),
+                all_frames[mask],
+                diff[mask],
+                curve.post_infinity,
+                channel.after,
+                values=(maya_values[mask], houdini_values[mask]),
+                houdini_gap=channel.last_expression_unevaluated,
             )
         )
     err, at = _max_at(diff, all_frames, np.ones(all_frames.shape, dtype=bool))
@@ -654,7 +740,13 @@ def _keys_match(curve: MayaCurve, channel: HoudiniChannel) -> bool:
 
 
 def infinity_segment(
-    index: int, frames: FloatArray, diff: FloatArray, maya_mode: str, houdini_mode: str
+    index: int,
+    frames: FloatArray,
+    diff: FloatArray,
+    maya_mode: str,
+    houdini_mode: str,
+    values: tuple[FloatArray, FloatArray] | None = None,
+    houdini_gap: bool = False,
 ) -> SegmentReport:
     """The report of a pre-infinity (``index`` -1) or post-infinity range.
 
@@ -666,6 +758,12 @@ def infinity_segment(
         The range's grid (see :func:`infinity_frames`) and ``|Maya - Houdini|`` on it.
     maya_mode, houdini_mode
         The curve's infinity mode and the channel's extrapolation on that side.
+    values
+        Maya's and Houdini's values on the grid: samples that are not numbers
+        (an overflow) get a ``not_finite`` reason.
+    houdini_gap
+        True when Houdini is not evaluated on this range (an expression
+        curveview does not evaluate): its NaNs are that gap, not an overflow.
     """
     mask = np.ones(frames.shape, dtype=bool)
     err, at = _max_at(diff, frames, mask)
@@ -695,6 +793,15 @@ def infinity_segment(
                 exact=True,
             )
         )
+    if values is not None:
+        reason = not_finite_reason(
+            f"{side}-infinity",
+            frames.size,
+            int(np.count_nonzero(~np.isfinite(values[0]))),
+            0 if houdini_gap else int(np.count_nonzero(~np.isfinite(values[1]))),
+        )
+        if reason is not None:
+            reasons.append(reason)
     frames_masked = frames[mask]
     return SegmentReport(
         index,
@@ -707,6 +814,41 @@ def infinity_segment(
         tuple(reasons),
         part=side,
     )
+
+
+def not_finite_reason(where: str, samples: int, maya_bad: int, houdini_bad: int) -> Reason | None:
+    """The ``not_finite`` reason for a range where samples are inf or NaN, or None if none is.
+
+    A value beyond the double range (keys near 1e308, a slope times a long
+    span) evaluates to inf or NaN in either package.  Such samples cannot be
+    compared, so the range is not shown as exact.
+
+    Parameters
+    ----------
+    where
+        The range, as messages name it (``frames 1-10``, ``post-infinity``).
+    samples
+        How many samples the range has.
+    maya_bad, houdini_bad
+        How many of them are not finite in Maya, and in Houdini.
+    """
+    if not maya_bad and not houdini_bad:
+        return None
+    parts = [
+        f"{count} in {package}"
+        for package, count in (("Maya", maya_bad), ("Houdini", houdini_bad))
+        if count
+    ]
+    return Reason(
+        "not_finite",
+        f"{where}: {' and '.join(parts)} of its {samples} samples are not finite numbers (inf or NaN: "
+        "the evaluation overflows double precision); those samples are not compared",
+    )
+
+
+def _has_gaps(channel: HoudiniChannel) -> bool:
+    """True when some part of the channel is an expression curveview does not evaluate."""
+    return None in channel.functions or channel.last_expression_unevaluated
 
 
 def _rel_diff(a: float, b: float) -> float:

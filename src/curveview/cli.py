@@ -23,6 +23,7 @@ See ``docs/cli.md``.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import fnmatch
 import json
@@ -39,7 +40,15 @@ from typing import Any, NoReturn, TextIO
 import numpy as np
 
 from curveview import __version__
-from curveview.bridge import Report, compare, to_houdini, to_maya
+from curveview.bridge import (
+    ConversionError,
+    Report,
+    compare,
+    conversion_message,
+    pair,
+    to_houdini,
+    to_maya,
+)
 from curveview.convert import houdini_to_maya, maya_to_houdini
 from curveview.demo import demo_document
 from curveview.document import Curve, Document, FormatError
@@ -112,7 +121,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return stop.code if isinstance(stop.code, int) else EXIT_OK
     debug = bool(getattr(args, "debug", False))
     try:
-        status: int = args.run(args)
+        # Keys near the double range evaluate to inf or NaN; the comparison says so
+        # (``not_finite``), so numpy's overflow warnings are shown only with --debug.
+        with contextlib.nullcontext() if debug else np.errstate(over="ignore", invalid="ignore"):
+            status: int = args.run(args)
         return status
     except (FormatError, CliError) as error:
         if debug:
@@ -392,23 +404,6 @@ def build_parser() -> argparse.ArgumentParser:
 # -- shared helpers ----------------------------------------------------------------
 
 
-def pair(curve: Curve) -> tuple[MayaCurve, HoudiniChannel, str]:
-    """The Maya curve and the Houdini channel to compare for ``curve``.
-
-    A Maya curve is converted with :func:`~curveview.bridge.to_houdini`, a Houdini
-    channel with :func:`~curveview.bridge.to_maya`.
-
-    Returns
-    -------
-    tuple
-        ``(maya_curve, houdini_channel, package)`` where ``package`` is the curve's
-        own package, ``"maya"`` or ``"houdini"``.
-    """
-    if isinstance(curve, MayaCurve):
-        return curve, to_houdini(curve), "maya"
-    return to_maya(curve), curve, "houdini"
-
-
 def _select(document: Document, patterns: list[str] | None, where: str) -> list[Curve]:
     if not patterns:
         return list(document.curves)
@@ -546,20 +541,29 @@ def _run_report(args: argparse.Namespace) -> int:
     print(f"{source}: {_describe(document)}", file=out)
     for warning in document.warnings:
         print(f"  warning: {warning}", file=out)
+    status = EXIT_OK
     for curve in curves:
-        maya, channel, package = pair(curve)
-        report = compare(maya, channel, tolerance=args.tolerance)
         direction = (
-            "Maya -> Houdini (to_houdini)" if package == "maya" else "Houdini -> Maya (to_maya)"
+            "Maya -> Houdini (to_houdini)"
+            if isinstance(curve, MayaCurve)
+            else "Houdini -> Maya (to_maya)"
         )
         print(file=out)
         print(f"[{direction}, {len(curve.keys)} keys]", file=out)
+        try:
+            maya, channel, package = pair(curve)
+        except ConversionError as error:
+            print(f"{curve.name or '(unnamed)'}: not compared", file=out)
+            _print_error(f"{source}: {error}")
+            status = EXIT_ERROR
+            continue
+        report = compare(maya, channel, tolerance=args.tolerance)
         print(report.format_table(), file=out)
         for note in _curve_warnings(curve) + (
             _curve_warnings(maya) if package == "houdini" else []
         ):
             print(f"  note: {note}", file=out)
-    return EXIT_OK
+    return status
 
 
 def _describe(document: Document) -> str:
@@ -672,15 +676,18 @@ def _run_convert(args: argparse.Namespace) -> int:
     target = _TARGET_PACKAGE.get(spec.name)
     converted: list[Curve] = []
     for curve in curves:
-        if target == "houdini" and isinstance(curve, MayaCurve):
-            converted.append(to_houdini(curve))
-        elif target == "maya" and isinstance(curve, HoudiniChannel):
-            maya = to_maya(curve)
-            for note in _curve_warnings(maya):
-                _warn(f"{curve.name}: {note}")
-            converted.append(maya)
-        else:
-            converted.append(curve)
+        try:
+            if target == "houdini" and isinstance(curve, MayaCurve):
+                converted.append(to_houdini(curve))
+            elif target == "maya" and isinstance(curve, HoudiniChannel):
+                maya = to_maya(curve)
+                for note in _curve_warnings(maya):
+                    _warn(f"{curve.name}: {note}")
+                converted.append(maya)
+            else:
+                converted.append(curve)
+        except ValueError as error:  # a number the other package cannot hold
+            raise CliError(f"{args.input}: {conversion_message(curve, error)}") from None
     units = dict(document.units)
     if args.fps is not None and "time" in units:
         units["time"] = maya_unit_from_fps(fps)
@@ -821,7 +828,11 @@ def check_file(
         document = load(path)
         result.update(format=document.format, fps=document.fps, warnings=list(document.warnings))
         for curve in document.curves:
-            maya, channel, package = pair(curve)
+            try:
+                maya, channel, package = pair(curve)
+            except ConversionError as error:
+                result["curves"].append(_unconvertible_entry(curve, str(error)))
+                continue
             report = compare(maya, channel, tolerance=tolerance)
             entry = _check_entry(curve, package, report, tolerance)
             notes = _curve_warnings(curve) + (_curve_warnings(maya) if package == "houdini" else [])
@@ -839,6 +850,20 @@ def check_file(
             raise
         result["error"] = _internal(path, error)
     return result
+
+
+def _unconvertible_entry(curve: Curve, message: str) -> dict[str, Any]:
+    """The check of a curve that cannot be converted: not within any tolerance, and why."""
+    return {
+        "name": curve.name,
+        "package": "maya" if isinstance(curve, MayaCurve) else "houdini",
+        "keys": len(curve.keys),
+        "max_abs_error": math.nan,
+        "at_frame": math.nan,
+        "within": False,
+        "reasons": ["not_convertible"],
+        "error": message,
+    }
 
 
 def _check_entry(curve: Curve, package: str, report: Report, tolerance: float) -> dict[str, Any]:
@@ -915,10 +940,20 @@ def _results_in_order(
     context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
     if context.get_start_method() == "forkserver":
         context.set_forkserver_preload(["curveview.cli"])  # import once, fork the workers from it
-    with ProcessPoolExecutor(max_workers=min(jobs, len(paths)), mp_context=context) as pool:
+    with ProcessPoolExecutor(
+        max_workers=min(jobs, len(paths)),
+        mp_context=context,
+        initializer=_set_numpy_errors,
+        initargs=(np.geterr(),),  # the workers warn about overflows as this process does
+    ) as pool:
         futures: list[Future[dict[str, Any]]] = [pool.submit(work, path) for path in paths]
         for future in futures:
             yield future.result()
+
+
+def _set_numpy_errors(settings: Any) -> None:
+    """A worker's numpy error handling (``np.seterr``), as the parent process has it."""
+    np.seterr(**settings)
 
 
 class _CheckWork:
@@ -956,6 +991,10 @@ def _run_check(args: argparse.Namespace) -> int:
     )
     for message in errors:
         _print_error(message)
+    for r in results:
+        for c in r["curves"]:
+            if c.get("error"):
+                _print_error(f"{r['file']}: {c['error']}")
     if args.json:
         data = {"tolerance": args.tolerance, "status": status, "files": results}
         print(json.dumps(_json_clean(data), indent=2, allow_nan=False))
@@ -971,7 +1010,7 @@ def _run_check(args: argparse.Namespace) -> int:
                     str(c["keys"]),
                     f"{c['max_abs_error']:.3g}",
                     f"{c['at_frame']:g}",
-                    "ok" if c["within"] else "DIFF",
+                    "ok" if c["within"] else ("FAIL" if c.get("error") else "DIFF"),
                     ", ".join(c["reasons"]) or "-",
                 )
             )
@@ -1021,7 +1060,10 @@ def _run_render(args: argparse.Namespace) -> int:
         raise CliError(
             f"the renderer cannot start ({error}); 'curveview report [FILE]' prints the comparison as text"
         ) from error
-    render_png(document, output, curve_name=args.curve, width=args.width, height=args.height)
+    try:
+        render_png(document, output, curve_name=args.curve, width=args.width, height=args.height)
+    except ConversionError as error:
+        raise CliError(f"{_source(document, args.file)}: {error}") from None
     name = args.curve or document.curves[0].name
     print(f"{output}: {args.width}x{args.height} PNG of {name or '(unnamed)'}")
     return EXIT_OK

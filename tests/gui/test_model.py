@@ -476,6 +476,19 @@ def test_numbers_too_large_for_a_key_are_refused_with_a_message(
     assert model.state() is state
 
 
+def test_a_typed_frame_that_breaks_a_neighbour_key_says_which_and_why(model: EditorModel) -> None:
+    """The last key typed to frame 1e308: the segment before it is 1e308 frames long, and the
+    Houdini accel of key 6 (frame 43) overflows.  The refusal names that key and the reason,
+    not only "refused"."""
+    state = model.state()
+    with pytest.raises(
+        EditError, match=r"frame: 1e\+308 refused: key at frame 43: out_accel must be finite"
+    ):
+        model.set_number(7, "frame", "1e308")
+    assert model.state() is state
+    assert model.undo_stack.count() == 0
+
+
 def test_a_typed_minus_zero_is_zero(model: EditorModel) -> None:
     """'-0' typed as a weight is 0 (a negative zero would be written to files as -0)."""
     model.set_number(1, "maya_out_weight", "-0")

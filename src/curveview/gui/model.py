@@ -26,7 +26,7 @@ import numpy as np
 from PySide6.QtCore import QObject, QTimer, Signal
 from PySide6.QtGui import QUndoStack
 
-from curveview.bridge import to_maya
+from curveview.bridge import conversion_message, to_maya
 from curveview.convert import accel_from_ratio, houdini_to_maya, maya_to_houdini
 from curveview.document import Document
 from curveview.gui.commands import DocumentCommand, StateCommand, push
@@ -58,6 +58,8 @@ from curveview.units import check_fps
 
 #: Milliseconds without edits after which the comparison report is brought up to date.
 IDLE_MS = 150
+
+_NOTHING = object()  # no comparison given to the views yet
 
 #: Table fields the model accepts typed numbers for.
 NUMBER_FIELDS = (
@@ -141,8 +143,9 @@ class EditorModel(QObject):
         self.non_weighted: NonWeighted = "default_accel"
         self._merge_counter = 0
         self._merge: int | None = None
-        #: The state whose comparison the views were last given (reportReady).
-        self._announced: CurveState | None = None
+        #: The state whose comparison the views were last given (reportReady); None: no
+        #: state (no curve, or one that cannot be converted); _NOTHING: none given yet.
+        self._announced: object = _NOTHING
         self._idle = QTimer(self)
         self._idle.setSingleShot(True)
         self._idle.setInterval(IDLE_MS)
@@ -156,6 +159,7 @@ class EditorModel(QObject):
         self.document = document
         self.sources = list(document.curves)
         self._states = {}
+        self._unconvertible = {}
         self.selection = frozenset()
         self.current = 0 if self.sources else -1
         self.undo_stack.setClean()
@@ -171,6 +175,7 @@ class EditorModel(QObject):
     def converted_document(self, package: str) -> Document:
         """The document with every curve in one package's model (``"maya"`` or ``"houdini"``).
 
+        Raises ValueError naming the curve when one cannot be converted.
         A curve converted from the other package is converted whole here, so
         its conversion notes (``metadata["warnings"]`` of a Maya curve made
         from a Houdini channel) describe the keys as they are now; the
@@ -178,13 +183,14 @@ class EditorModel(QObject):
         may still describe the keys before the edit.
         """
         curves: list[Curve] = []
-        for i in range(len(self.sources)):
+        for i, source in enumerate(self.sources):
+            if source_kind(source) == package:
+                curves.append(source)
+                continue
             state = self.state(i)
-            assert state is not None
-            if package == MAYA:
-                curves.append(state.maya if state.kind == MAYA else to_maya(state.houdini))
-            else:
-                curves.append(state.houdini)
+            if state is None:
+                raise ValueError(self._unconvertible[i])
+            curves.append(to_maya(state.houdini) if package == MAYA else state.houdini)
         return replace(self.document, curves=curves)
 
     @property
@@ -193,15 +199,32 @@ class EditorModel(QObject):
         return not self.undo_stack.isClean()
 
     def state(self, index: int | None = None) -> CurveState | None:
-        """The state of curve ``index`` (the current one by default), built on first use."""
+        """The state of curve ``index`` (the current one by default), built on first use.
+
+        None when there is no such curve, or when the curve cannot be converted
+        to the other package (:meth:`conversion_error` says why): the views then
+        show nothing to edit, and the curve itself is kept as it was read.
+        """
         i = self.current if index is None else index
         if i < 0 or i >= len(self.sources):
             return None
         state = self._states.get(i)
         if state is None:
-            state = build_state(self.sources[i], self.non_weighted)
+            if i in self._unconvertible:
+                return None
+            try:
+                state = build_state(self.sources[i], self.non_weighted)
+            except ValueError as error:  # a number the other package cannot hold (an overflow)
+                self._unconvertible[i] = conversion_message(self.sources[i], error)
+                return None
             self._states[i] = state
         return state
+
+    def conversion_error(self, index: int | None = None) -> str | None:
+        """Why curve ``index`` (the current one by default) cannot be shown, or None if it can."""
+        i = self.current if index is None else index
+        self.state(i)
+        return self._unconvertible.get(i)
 
     def set_current(self, index: int) -> None:
         """Show curve ``index``."""
@@ -231,7 +254,9 @@ class EditorModel(QObject):
         if rule == self.non_weighted:
             return
         self.non_weighted = rule
-        self._states = {i: s.with_non_weighted(rule) for i, s in self._states.items()}
+        # Built again on first use: the other rule may convert a curve this one could not.
+        self._states = {}
+        self._unconvertible = {}
         self.optionsChanged.emit()
         if self.current >= 0:
             self.curveChanged.emit(self.current, None)
@@ -240,12 +265,17 @@ class EditorModel(QObject):
     # -- applying commands (called by commands only) -------------------------------------
 
     def _apply_state(self, index: int, state: CurveState, dirty: tuple[int, int] | None) -> None:
+        self.sources[index] = state.source
+        self._unconvertible.pop(index, None)
         if state.non_weighted != self.non_weighted:
             # Undo or redo across a change of the non-weighted rule: convert with the rule in use.
-            state = state.with_non_weighted(self.non_weighted)
+            self._states.pop(index, None)
+            converted = self.state(index)
             dirty = None
-        self._states[index] = state
-        self.sources[index] = state.source
+            if converted is not None:
+                state = converted
+        else:
+            self._states[index] = state
         if index != self.current:
             self.current = index
             self.selection = frozenset()
@@ -262,6 +292,7 @@ class EditorModel(QObject):
         for i, curve in sources.items():
             self.sources[i] = curve
             self._states.pop(i, None)
+            self._unconvertible.pop(i, None)
         self.document.fps = fps
         if self.current in sources:
             self.curveChanged.emit(self.current, None)
@@ -283,8 +314,9 @@ class EditorModel(QObject):
         while it was being shown (a curve switch flushes at once) is not
         announced twice.
         """
-        if self.state() is not self._announced:
-            self._announced = None
+        state = self.state()
+        if state is None or state is not self._announced:
+            self._announced = _NOTHING
             self._announce_report(compute=False)
         self._idle.start()
 
@@ -296,7 +328,11 @@ class EditorModel(QObject):
         shown again).
         """
         state = self.state()
-        if state is None or state is self._announced:
+        if state is self._announced:
+            return
+        if state is None:  # the views show that there is nothing to compare, and why
+            self._announced = None
+            self.reportReady.emit(self.current)
             return
         if not state.report_ready and not compute:
             return
@@ -348,6 +384,14 @@ class EditorModel(QObject):
         Returns False (and says why in :attr:`message`) when a key is invalid
         or out of time order; nothing changes then.
         """
+        try:
+            return self._apply_keys(changes, text)
+        except ValueError as error:
+            self.message.emit(f"Refused: {error}")
+            return False
+
+    def _apply_keys(self, changes: dict[int, Any], text: str) -> bool:
+        """:meth:`edit_keys`, raising the ValueError that says why a change is refused."""
         state = self.state()
         if state is None or not changes:
             return False
@@ -355,11 +399,7 @@ class EditorModel(QObject):
         keys = [changes.get(i, state.source_keys[i]) for i in range(lo, hi + 1)]
         if all(k == state.source_keys[i] for i, k in zip(range(lo, hi + 1), keys, strict=True)):
             return True
-        try:
-            new_state, dirty = state.with_source_keys(lo, keys)
-        except ValueError as error:
-            self.message.emit(f"Refused: {error}")
-            return False
+        new_state, dirty = state.with_source_keys(lo, keys)
         self._push_state(state, new_state, dirty, text)
         return True
 
@@ -433,9 +473,12 @@ class EditorModel(QObject):
         value = parse_number(text, label)
         try:
             new = self._typed_key(state, row, field, label, value)
+            applied = self._apply_keys({row: new}, f"Set {label} of key {row}")
+        except EditError:
+            raise
         except ValueError as error:  # the number is fine, the key it makes is not (an overflow)
             raise EditError(f"{label}: {value:g} refused: {error}") from None
-        if not self.edit_keys({row: new}, f"Set {label} of key {row}"):
+        if not applied:
             raise EditError(f"{label}: {value:g} refused")
 
     def _typed_key(self, state: CurveState, row: int, field: str, label: str, value: float) -> Any:

@@ -31,9 +31,10 @@ from typing import Any
 
 import numpy as np
 
-from curveview.bridge import Report, compare, to_houdini, to_maya
+from curveview.bridge import Report, compare, pair
 from curveview.document import Curve, Document, FormatError
 from curveview.formats import atomic_write
+from curveview.gui.ranges import VIEW_LIMIT, padded_range
 from curveview.houdini import HoudiniChannel, UnevaluatedExpressionWarning
 from curveview.maya import SPAN_CURVE, MayaCurve
 
@@ -148,12 +149,6 @@ def render_image(document: Document, curve: Curve, width: int, height: int) -> A
 # -- the widget ------------------------------------------------------------------------
 
 
-def _pair(curve: Curve) -> tuple[MayaCurve, HoudiniChannel, str]:
-    if isinstance(curve, MayaCurve):
-        return curve, to_houdini(curve), "maya"
-    return to_maya(curve), curve, "houdini"
-
-
 def _fmt(x: float) -> str:
     return "nan" if not math.isfinite(x) else f"{x:.3g}"
 
@@ -162,7 +157,7 @@ def _build_widget(document: Document, curve: Curve, width: int, height: int) -> 
     import pyqtgraph as pg
     from PySide6.QtWidgets import QHBoxLayout, QLabel, QVBoxLayout, QWidget
 
-    maya, channel, package = _pair(curve)
+    maya, channel, package = pair(curve)
     report = compare(maya, channel)
     fps = maya.fps
 
@@ -187,10 +182,7 @@ def _build_widget(document: Document, curve: Curve, width: int, height: int) -> 
     # frames shown: the whole comparison grid (keys and any infinity range), padded
     frames = report.frames
     x0, x1 = (float(frames.min()), float(frames.max())) if frames.size else (0.0, 1.0)
-    if x1 - x0 < 1e-9:
-        x0, x1 = x0 - 1.0, x1 + 1.0
-    pad = 0.03 * (x1 - x0)
-    x0, x1 = x0 - pad, x1 + pad
+    x0, x1 = padded_range(x0, x1, 0.03)
     plot_width_px = (width - 3 * margin) / 2 - 70
     median_span = float(np.median(np.diff(maya.frames))) if len(maya.keys) > 1 else x1 - x0
     draw_handles = plot_width_px * median_span / (x1 - x0) >= 14.0
@@ -321,7 +313,7 @@ def _build_widget(document: Document, curve: Curve, width: int, height: int) -> 
     diff = np.abs(report.maya_values - report.houdini_values)
     finite = diff[np.isfinite(diff)]
     top = float(finite.max()) if finite.size else 0.0
-    d1 = max(top * 1.3, 1e-6 * max(1.0, y1 - y0))
+    d1 = min(max(top * 1.3, 1e-6 * max(1.0, y1 - y0)), VIEW_LIMIT)
     _shade(
         pg,
         strip,
@@ -392,27 +384,29 @@ def _strip_ticks(top: float, many: bool) -> list[tuple[float, str]]:
 
 
 def _strip_title(report: Report, font_px: int) -> str:
+    overflowing = [s for s in report.segments if any(r.code == "not_finite" for r in s.reasons)]
+    gaps = [
+        s for s in report.segments if any(r.code == "unevaluated_expression" for r in s.reasons)
+    ]
     if not math.isfinite(report.max_abs_error):
-        return (
-            f"<span style='color:{SHADE_COLOUR_HEX}'>Houdini is not evaluated here (an expression): "
-            "no difference to show</span>"
-        )
+        why = "Houdini is not evaluated here (an expression)"
+        if overflowing and not gaps:
+            why = "the values overflow double precision here (inf or NaN)"
+        return f"<span style='color:{SHADE_COLOUR_HEX}'>{why}: no difference to show</span>"
     text = (
         f"<span style='color:{TEXT_COLOUR}'>largest |Maya − Houdini| = "
         f"<b style='color:{DIFFERENCE_COLOUR}'>{_fmt(report.max_abs_error)}</b>"
         f" at frame <b>{report.at_frame:g}</b></span>"
     )
-    gaps = [
-        s for s in report.segments if any(r.code == "unevaluated_expression" for r in s.reasons)
-    ]
-    if gaps:
-        where = ", ".join(f"{s.start_frame:g}–{s.end_frame:g}" for s in gaps[:3]) + (
-            " …" if len(gaps) > 3 else ""
-        )
-        text += (
-            f"<span style='color:{SHADE_COLOUR_HEX}'> · Houdini not evaluated on frames {where} "
-            "(expression): no difference there</span>"
-        )
+    for segments, what in (
+        (overflowing, "values overflow on frames {} (inf or NaN): not compared there"),
+        (gaps, "Houdini not evaluated on frames {} (expression): no difference there"),
+    ):
+        if segments:
+            where = ", ".join(f"{s.start_frame:g}–{s.end_frame:g}" for s in segments[:3]) + (
+                " …" if len(segments) > 3 else ""
+            )
+            text += f"<span style='color:{SHADE_COLOUR_HEX}'> · {what.format(where)}</span>"
     return text
 
 
@@ -519,6 +513,8 @@ def _value_range(
         return -1.0, 1.0
     lo, hi = float(values.min()), float(values.max())
     span = hi - lo
+    if not math.isfinite(span):  # values near ±1e308
+        return padded_range(lo, hi, 0.08)
     if span < 1e-12:
         span = max(1.0, abs(hi))
     ends = np.asarray(handle_values, dtype=np.float64)
@@ -527,7 +523,8 @@ def _value_range(
         lo = max(min(lo, float(ends.min())), lo - 0.5 * span)
         hi = min(max(hi, float(ends.max())), hi + 0.5 * span)
         span = hi - lo
-    return lo - 0.08 * span, hi + 0.08 * span
+    a, b = lo - 0.08 * span, hi + 0.08 * span
+    return (a, b) if -VIEW_LIMIT <= a < b <= VIEW_LIMIT else padded_range(lo, hi, 0.08)
 
 
 def _pixel_font(px: int) -> Any:

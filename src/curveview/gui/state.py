@@ -908,11 +908,10 @@ def _infinity_segments(
     which needs only the end keys unless the infinity mode folds time.
     """
 
-    def evaluate(grid: FloatArray) -> FloatArray:
+    def evaluate(grid: FloatArray) -> tuple[FloatArray, FloatArray]:
         if state is not None:
-            m, h = state.evaluate(grid)
-            return np.asarray(np.abs(m - h))
-        return np.asarray(np.abs(maya.evaluate(grid) - houdini.evaluate(grid)))
+            return state.evaluate(grid)
+        return maya.evaluate(grid), houdini.evaluate(grid)
 
     frames = state.frames if state is not None else maya.frames
     if frames.size < 2:
@@ -921,16 +920,29 @@ def _infinity_segments(
     out: list[SegmentReport] = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UnevaluatedExpressionWarning)
-        if pre.size:
-            out.append(
-                bridge.infinity_segment(-1, pre, evaluate(pre), maya.pre_infinity, houdini.before)
-            )
-        if post.size:
-            out.append(
-                bridge.infinity_segment(
-                    len(frames) - 1, post, evaluate(post), maya.post_infinity, houdini.after
+        for index, grid, maya_mode, houdini_mode, gap in (
+            (-1, pre, maya.pre_infinity, houdini.before, False),
+            (
+                len(frames) - 1,
+                post,
+                maya.post_infinity,
+                houdini.after,
+                houdini.last_expression_unevaluated,
+            ),
+        ):
+            if grid.size:
+                m, h = evaluate(grid)
+                out.append(
+                    bridge.infinity_segment(
+                        index,
+                        grid,
+                        np.abs(m - h),
+                        maya_mode,
+                        houdini_mode,
+                        values=(m, h),
+                        houdini_gap=gap,
+                    )
                 )
-            )
     return out
 
 

@@ -13,6 +13,7 @@ its reasons.  Clicking or dragging in the strip moves the time cursor.
 
 from __future__ import annotations
 
+import html
 import math
 
 import numpy as np
@@ -21,10 +22,12 @@ from PySide6.QtCore import QPointF, QRect, Qt, Signal
 from PySide6.QtGui import QCursor
 from PySide6.QtWidgets import QLabel, QToolTip, QVBoxLayout, QWidget
 
+from curveview.bridge import SegmentReport
 from curveview.gui import theme
 from curveview.gui.axis import axes
 from curveview.gui.items import BoundsCache, PixelCurve, XRegions
 from curveview.gui.model import EditorModel
+from curveview.gui.ranges import VIEW_LIMIT
 from curveview.gui.sampling import Sampler
 from curveview.gui.state import reconstructed_notes
 
@@ -124,7 +127,7 @@ class DifferenceStrip(QWidget):
         # fmax skips NaN (an unevaluated gap); an infinite difference does not size the axis.
         finite = visible[np.isfinite(visible)]
         top = float(np.fmax.reduce(finite)) if finite.size else 0.0
-        top = max(top * 1.15, MIN_TOP_FRACTION * self.value_span, 1e-12)
+        top = min(max(top * 1.15, MIN_TOP_FRACTION * self.value_span, 1e-12), VIEW_LIMIT)
         rescaled = not math.isclose(top, self._top, rel_tol=0.02)
         if rescaled:
             self._top = top
@@ -170,7 +173,12 @@ class DifferenceStrip(QWidget):
         """Shading, the largest difference and the reconstructed notes, from the comparison report."""
         state = self.model.state()
         if state is None:
-            self.header.setText("")
+            problem = self.model.conversion_error()
+            self.header.setText(
+                ""
+                if problem is None
+                else f'<span style="color:{theme.DIFF}">{html.escape(problem)}: nothing to compare</span>'
+            )
             self.shading.setData(np.zeros(0), np.zeros(0))
             self.shaded = []
             return
@@ -194,6 +202,12 @@ class DifferenceStrip(QWidget):
             if n_bad
             else '<span style="color:#BDBDBD">every segment converts exactly</span>'
         )
+        overflowing = sum(1 for seg in report.segments if _overflows(seg))
+        if overflowing:
+            parts.append(
+                f'<span style="color:{theme.DIFF}">values overflow on {overflowing} segment'
+                f"{'s' if overflowing != 1 else ''}: not compared there</span>"
+            )
         notes = reconstructed_notes(report)
         if notes:
             parts.append(
@@ -217,6 +231,9 @@ class DifferenceStrip(QWidget):
     def set_cursor(self, frame: float) -> None:
         """Move the time cursor and show both curves' values there (or why one has none)."""
         self.cursor.setValue(frame)
+        if self.model.state() is None:
+            self.readout.setText("")
+            return
         m, h = self.sampler.value_at(frame)
         if math.isfinite(m) or math.isfinite(h):
             delta = f"{abs(m - h):.3g}" if math.isfinite(m) and math.isfinite(h) else "—"
@@ -260,3 +277,8 @@ class DifferenceStrip(QWidget):
         text = self.tooltip_at(frame)
         if text:
             QToolTip.showText(QCursor.pos(), text, self.plot)
+
+
+def _overflows(segment: SegmentReport) -> bool:
+    """True when some of a segment's samples are inf or NaN in either package (an overflow)."""
+    return any(reason.code == "not_finite" for reason in segment.reasons)

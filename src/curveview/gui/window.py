@@ -53,6 +53,7 @@ from curveview.gui.background import CancelledError, run_with_progress
 from curveview.gui.docks import CurveListDock, ReportDock
 from curveview.gui.model import EditorModel
 from curveview.gui.plots import CurvePlot, PlotOptions
+from curveview.gui.ranges import padded_range
 from curveview.gui.sampling import Sampler
 from curveview.gui.settings import Settings
 from curveview.gui.state import HOUDINI, MAYA, source_kind
@@ -586,6 +587,9 @@ class MainWindow(QMainWindow):
         except FormatError as error:
             self.show_error("Cannot save", str(error))
             return False
+        except ValueError as error:  # a curve that cannot be converted to the file's package
+            self.show_error("Cannot save", f"{file}: {error}")
+            return False
         except Exception as error:
             self.show_error("Cannot save", f"{file}: {type(error).__name__}: {error}")
             return False
@@ -735,6 +739,11 @@ class MainWindow(QMainWindow):
         self._keys_drawn_for = (state, self.model.selection)
         if state is not None and state.n_keys:
             self.set_cursor(float(state.frames[0]))
+        else:
+            self.strip.set_cursor(self.cursor_frame)
+            problem = self.model.conversion_error()
+            if problem is not None:
+                self.status(problem)
         self.model.flush()
 
     def _curve_changed(self, index: int, dirty: object) -> None:
@@ -887,6 +896,8 @@ class MainWindow(QMainWindow):
                     else:
                         current = state.houdini.before if which == "pre" else state.houdini.after
                     combo.setCurrentText(current)
+            for combo in (self.pre_combo, self.post_combo):
+                combo.setEnabled(state is not None)
             self.pre_combo.setToolTip(
                 "Maya pre-infinity" if is_maya else "Houdini extrapolation before the first key"
             )
@@ -990,21 +1001,17 @@ class MainWindow(QMainWindow):
         state = self.model.state()
         if state is None or state.n_keys == 0:
             return
-        if last <= first:
-            first, last = first - 1.0, last + 1.0
-        grid = np.linspace(first, last, 600)
+        grid = np.linspace(first, last, 600) if last > first else np.array([first])
         m, h = state.evaluate(grid)
         values = np.concatenate([m, h])
         if keys is not None and keys.size:
             values = np.concatenate([values, state.maya_values[keys], state.h_values[keys]])
         values = values[np.isfinite(values)]
         lo, hi = (float(values.min()), float(values.max())) if values.size else (-1.0, 1.0)
-        if hi - lo < 1e-9:
-            lo, hi = lo - 1.0, hi + 1.0
-        pad_x = 0.06 * (last - first)
-        pad_y = 0.12 * (hi - lo)
         self.maya_plot.vb.setRange(
-            xRange=(first - pad_x, last + pad_x), yRange=(lo - pad_y, hi + pad_y), padding=0.0
+            xRange=padded_range(first, last, 0.06, tiny=0.0),
+            yRange=padded_range(lo, hi, 0.12),
+            padding=0.0,
         )
 
     def frame_all(self) -> None:
