@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -374,9 +375,14 @@ def test_pair_names_the_curve_that_cannot_be_converted() -> None:
         cv.MayaKey(f, v, in_type="linear", out_type="linear")
         for f, v in ((1, 0.0), (10, 1e308), (20, -1e308))
     ]
-    curve = cv.MayaCurve(keys, name="arm.tx")
-    with np.errstate(over="ignore", invalid="ignore"), pytest.raises(ConversionError) as caught:
-        pair(curve)
-    message = str(caught.value)
-    assert message.startswith("arm.tx cannot be converted to Houdini: key at frame 10:")
-    assert isinstance(caught.value, ValueError)
+    for weighted, rule in itertools.product((False, True), ("default_accel", "seed")):
+        curve = cv.MayaCurve(keys, name="arm.tx", weighted=weighted)
+        with (
+            np.errstate(over="ignore", invalid="ignore"),
+            pytest.raises(ConversionError) as caught,
+        ):
+            pair(curve, rule)  # type: ignore[arg-type]
+        message = str(caught.value)
+        assert message.startswith("arm.tx cannot be converted to Houdini: key at frame 10:")
+        assert "np.float64" not in message  # numbers as a user reads them
+        assert isinstance(caught.value, ValueError)

@@ -86,13 +86,47 @@ def to_houdini(
         One key per Maya key, with ``bezier()``, ``linear()`` or ``constant()``
         segments; vertical tangents are converted at ±(90 - 1e-9)°.
     """
+    tan = curve.tangents
+    limit = VERTICAL_LIMIT_DEGREES
+    in_angle = np.minimum(np.maximum(tan.in_angle, -limit), limit)
+    out_angle = np.minimum(np.maximum(tan.out_angle, -limit), limit)
+    try:
+        return _to_houdini(curve, non_weighted, in_angle, out_angle)
+    except ValueError:
+        _raise_at_key(curve)  # names the key whose resolved tangent is not a number
+        raise
+
+
+def _raise_at_key(curve: MayaCurve) -> None:
+    """Raise ValueError naming the first key whose resolved tangent has no finite angle or weight."""
+    tan = curve.tangents
+    names: tuple[str, ...] = ("in angle", "out angle")
+    rows = [tan.in_angle, tan.out_angle]
+    if curve.weighted:  # a non-weighted curve's conversion uses no resolved weight
+        names += ("in weight", "out weight")
+        rows += [tan.in_weight, tan.out_weight]
+    numbers = np.array(rows)
+    bad = ~np.isfinite(numbers)
+    keys = np.flatnonzero(bad.any(axis=0))
+    if keys.size:
+        i = int(keys[0])
+        which = int(np.flatnonzero(bad[:, i])[0])
+        raise ValueError(
+            f"key at frame {curve.keys[i].frame:g}: its resolved {names[which]} is not a number "
+            f"({float(numbers[which, i])!r}): the values around it overflow"
+        ) from None
+
+
+def _to_houdini(
+    curve: MayaCurve,
+    non_weighted: Literal["default_accel", "seed"],
+    in_angle: FloatArray,
+    out_angle: FloatArray,
+) -> HoudiniChannel:
     n = len(curve.keys)
     fps = curve.fps
     tan = curve.tangents
     seconds = curve.seconds
-    limit = VERTICAL_LIMIT_DEGREES
-    in_angle = np.minimum(np.maximum(tan.in_angle, -limit), limit)
-    out_angle = np.minimum(np.maximum(tan.out_angle, -limit), limit)
     if curve.weighted:
         # Both sides in one call: (2, n) arrays, row 0 in, row 1 out.
         slopes, accels = maya_to_houdini(

@@ -28,14 +28,14 @@ def _as_array(name: str, value: ArrayLike) -> np.ndarray:
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a number or an array of numbers, got {value!r}") from None
     if not np.isfinite(array).all():
-        bad = array[~np.isfinite(array)].ravel()[0]
+        bad = float(array[~np.isfinite(array)].ravel()[0])
         raise ValueError(f"{name} must be finite, got {bad!r}")
     return array
 
 
 def _check_length(name: str, array: np.ndarray) -> None:
     if (array < 0.0).any():
-        bad = array[array < 0.0].ravel()[0]
+        bad = float(array[array < 0.0].ravel()[0])
         raise ValueError(f"{name} is a length and must be >= 0, got {bad!r}")
 
 
