@@ -13,7 +13,9 @@ Views: the whole curve in view (2,000 keys, handles of the selected key), and
 zoomed in on ~40 keys (every visible key's handles), each dragged in three
 rounds, alternating.  The summary gives, per view, the median of the rounds'
 medians and the p95 over all their moves, and the machine's speed (one small
-numpy call) before and after.  Targets (issue "The window"): median <= 8 ms,
+numpy call) before and after.  It also gives each median in units of that
+call's time: the same code measures 6.5 ms or 10 ms on a shared machine as it
+speeds up and slows down, and this figure moves much less.  Targets (issue "The window"): median <= 8 ms,
 p95 <= 16 ms.
 
 Run: ``QT_QPA_PLATFORM=offscreen python benchmarks/bench_gui.py``
@@ -154,7 +156,8 @@ def open_window() -> MainWindow:
 
 
 def main() -> int:
-    print(f"machine: {small_call_speed():.2f} us per small numpy call")
+    speed_before = small_call_speed()
+    print(f"machine: {speed_before:.2f} us per small numpy call")
     window = open_window()
     app = QApplication.instance()
     curve = make_curve()
@@ -176,8 +179,11 @@ def main() -> int:
                 window.frame_range(float(state.frames[key - 20]), float(state.frames[key + 20]))
             app.processEvents()
             runs[view].append(run_drag(window, key, f"round {round_}: {view} {detail}"))
+    speed_after = small_call_speed()
+    speed = (speed_before + speed_after) / 2.0
     print(f"summary: the median of the {ROUNDS} rounds' medians; p95 and max over all their moves")
     ok = True
+    lines = []
     for view, times in runs.items():
         medians = [statistics.median(t) for t in times]
         median = statistics.median(medians)
@@ -188,7 +194,12 @@ def main() -> int:
         print(
             f"  {view:24s} median {median:6.2f} ms ({spread})   p95 {p95:6.2f} ms   max {pooled.max():6.2f} ms"
         )
-    print(f"machine after: {small_call_speed():.2f} us per small numpy call")
+        lines.append(f"  {view:24s} median = {median * 1e3 / speed:,.0f} small numpy calls' time")
+    print(f"machine after: {speed_after:.2f} us per small numpy call")
+    # The same code measures 6.5 ms and 10 ms on this kind of machine within hours; the median
+    # in units of the machine's own small-call time moves much less, and compares machines.
+    print(f"relative to the machine ({speed:.2f} us per small call, before and after averaged):")
+    print("\n".join(lines))
     print("targets (updated and painted) median <= 8 ms, p95 <= 16 ms:", "met" if ok else "NOT met")
     window.close()
     return 0 if ok else 1
