@@ -23,8 +23,11 @@ import pytest
 
 pytest.importorskip("PySide6.QtWidgets")
 
+from PySide6.QtCore import Qt
+
 import curveview as cv
 from curveview.formats import anim
+from curveview.gui import theme
 from curveview.gui.window import MainWindow
 from curveview.maya import MayaCurve, MayaKey
 
@@ -82,6 +85,13 @@ def test_an_unconvertible_curve_opens_says_why_and_is_kept(
     assert window.report_dock.report_model.rowCount() == 0
     assert window.strip.readout.text() == ""
     assert not window.pre_combo.isEnabled()
+    # The curve list marks it in the difference colour, with the reason in its tooltip.
+    rows = window.curve_dock.list_model
+    first, second = rows.index(0, 0), rows.index(1, 0)
+    assert first.data(Qt.ItemDataRole.ForegroundRole).name().lower() == theme.DIFF.lower()
+    assert "key at frame 10" in first.data(Qt.ItemDataRole.ToolTipRole)
+    assert second.data(Qt.ItemDataRole.ForegroundRole).name().lower() != theme.DIFF.lower()
+    assert "cannot be converted" not in second.data(Qt.ItemDataRole.ToolTipRole)
 
     # The other curve is shown as usual, and going back shows the reason again.
     window.model.set_current(1)

@@ -140,10 +140,12 @@ class CurveListModel(QIdentityProxyModel):
         curve = self.model.sources[i]
         if role == Qt.ItemDataRole.DisplayRole:
             return curve_list_label(curve.name, len(curve.keys))
+        problem = self.model.conversion_error(i, build=False)  # known once the curve was shown
         if role == Qt.ItemDataRole.ForegroundRole:
-            return QColor(theme.package_colour(source_kind(curve)))
+            return QColor(theme.DIFF if problem else theme.package_colour(source_kind(curve)))
         if role == Qt.ItemDataRole.ToolTipRole:
-            return f"{curve.name}\n{len(curve.keys)} keys, {curve.fps:g} fps, {source_kind(curve)} source"
+            about = f"{curve.name}\n{len(curve.keys)} keys, {curve.fps:g} fps, {source_kind(curve)} source"
+            return about if problem is None else f"{about}\n{problem}"
         if role == Qt.ItemDataRole.UserRole:
             return curve.name
         return None
@@ -216,6 +218,8 @@ class CurveListDock(QDockWidget):
         row = self.list_model.row_of(index)
         if row.isValid() and self.view.currentIndex() != row:
             self.view.setCurrentIndex(row)
+        if row.isValid() and self.model.conversion_error(index) is not None:
+            self.list_model.dataChanged.emit(row, row)  # shown in the difference colour from now
 
     def names(self) -> list[str]:
         """Names of the curves the list shows (after the filter), read back through the list's model."""

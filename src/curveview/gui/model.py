@@ -220,10 +220,15 @@ class EditorModel(QObject):
             self._states[i] = state
         return state
 
-    def conversion_error(self, index: int | None = None) -> str | None:
-        """Why curve ``index`` (the current one by default) cannot be shown, or None if it can."""
+    def conversion_error(self, index: int | None = None, build: bool = True) -> str | None:
+        """Why curve ``index`` (the current one by default) cannot be shown, or None if it can.
+
+        With ``build=False`` only what is known already (a curve not yet shown
+        has not been converted, and gives None).
+        """
         i = self.current if index is None else index
-        self.state(i)
+        if build:
+            self.state(i)
         return self._unconvertible.get(i)
 
     def set_current(self, index: int) -> None:
