@@ -350,22 +350,29 @@ def test_an_infinity_that_overflows_is_not_compared() -> None:
     assert all("not_finite" not in [r.code for r in s.reasons] for s in report.segments[:-1])
 
 
-def test_a_gap_where_houdini_is_not_evaluated_is_no_overflow() -> None:
+@pytest.mark.parametrize("last_function", ["sin($F)", "bezier()"])
+@pytest.mark.parametrize("extrapolation", ["slope", "cycle", "oscillate"])
+def test_a_gap_where_houdini_is_not_evaluated_is_no_overflow(
+    extrapolation: str, last_function: str
+) -> None:
     """Houdini values under an expression curveview does not evaluate are NaN by design
-    (a gap): the reason is the expression, not an overflow, also after the last key."""
+    (a gap): the reason is the expression, not an overflow.  So after an expression on the
+    last key, and where a cycle folds the infinity into the gap."""
     channel = cv.HoudiniChannel(
         [
             cv.HoudiniKey(1, 0.0, function="$F * 2"),
             cv.HoudiniKey(10, 1.0),
-            cv.HoudiniKey(20, 3.0, function="sin($F)"),
+            cv.HoudiniKey(20, 3.0, function=last_function),
         ],
         fps=24,
-        after="slope",
+        before=extrapolation,
+        after=extrapolation,
     )
     report = cv.compare(cv.to_maya(channel), channel)
     codes = [r.code for r in report.reasons]
     assert "unevaluated_expression" in codes
     assert "not_finite" not in codes
+    assert not report.within(math.inf)
 
 
 def test_pair_names_the_curve_that_cannot_be_converted() -> None:

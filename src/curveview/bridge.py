@@ -638,7 +638,7 @@ def compare(
                 curve.pre_infinity,
                 channel.before,
                 values=(maya_values[mask], houdini_values[mask]),
-                houdini_gap=_has_gaps(channel) and len(channel.keys) == 1,
+                houdini_gap=has_gaps(channel),
             )
         )
     if n > 1:
@@ -676,7 +676,7 @@ def compare(
                 )
                 gap = (
                     any(r.code == "unevaluated_expression" for r in segment.reasons)
-                    or (not keys_match and _has_gaps(channel))
+                    or (not keys_match and has_gaps(channel))
                     or (i == n - 2 and channel.last_expression_unevaluated)  # at the last key
                 )
                 reason = not_finite_reason(
@@ -729,7 +729,7 @@ def compare(
                 curve.post_infinity,
                 channel.after,
                 values=(maya_values[mask], houdini_values[mask]),
-                houdini_gap=channel.last_expression_unevaluated,
+                houdini_gap=has_gaps(channel),
             )
         )
     err, at = _max_at(diff, all_frames, np.ones(all_frames.shape, dtype=bool))
@@ -796,8 +796,10 @@ def infinity_segment(
         Maya's and Houdini's values on the grid: samples that are not numbers
         (an overflow) get a ``not_finite`` reason.
     houdini_gap
-        True when Houdini is not evaluated on this range (an expression
-        curveview does not evaluate): its NaNs are that gap, not an overflow.
+        True when the channel has parts Houdini evaluates and curveview does
+        not (:func:`has_gaps`): its NaNs here may be those (after an
+        expression on the last key, or folded into one by a cycle), so only
+        Maya's are counted.
     """
     mask = np.ones(frames.shape, dtype=bool)
     err, at = _max_at(diff, frames, mask)
@@ -880,8 +882,12 @@ def not_finite_reason(where: str, samples: int, maya_bad: int, houdini_bad: int)
     )
 
 
-def _has_gaps(channel: HoudiniChannel) -> bool:
-    """True when some part of the channel is an expression curveview does not evaluate."""
+def has_gaps(channel: HoudiniChannel) -> bool:
+    """True when some part of the channel is an expression curveview does not evaluate.
+
+    Its samples there are NaN by design (drawn as a gap), and so are the
+    infinity samples that a cycle folds into it.
+    """
     return None in channel.functions or channel.last_expression_unevaluated
 
 

@@ -284,3 +284,41 @@ def test_sampler_catches_jumps_in_cycles() -> None:
         abs(float(state.maya.evaluate(73.0)) - float(state.houdini.evaluate(73.0)))
     )
     assert abs(sampler.maya[at[0]] - sampler.houdini[at[0]]) > 1.0
+
+
+@pytest.mark.parametrize(
+    "source",
+    [
+        # Houdini gaps: an expression segment, an expression on the last key, cycles folding into it.
+        cv.HoudiniChannel(
+            [
+                cv.HoudiniKey(1, 0.0, function="$F * 2"),
+                cv.HoudiniKey(10, 1.0),
+                cv.HoudiniKey(20, 3.0, function="sin($F)"),
+            ],
+            fps=24,
+            before="cycle",
+            after="oscillate",
+        ),
+        # Overflow: flat keys from -1e308 to 1e308, and a cycle with offset that adds 1e308.
+        cv.MayaCurve(
+            [
+                MayaKey(f, v, in_type="flat", out_type="flat")
+                for f, v in ((1, -1e308), (11, 1e308), (21, 0.0), (31, 1.0))
+            ],
+            post_infinity="cycle_relative",
+        ),
+    ],
+)
+def test_window_report_of_gaps_and_overflows_is_compare(
+    monkeypatch: pytest.MonkeyPatch, source: gs.Curve
+) -> None:
+    """The window's report, whole and in windows, has bridge.compare's not_finite reasons."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        for keys in (gs.FULL_COMPARE_KEYS, 2):
+            monkeypatch.setattr(gs, "FULL_COMPARE_KEYS", keys)
+            monkeypatch.setattr(gs, "COMPARE_WINDOW_KEYS", 3)
+            state = gs.build_state(source)
+            full = cv.compare(state.maya, state.houdini)
+            assert_same_report(state.report, full)
+            assert [r.code for r in state.report.reasons] == [r.code for r in full.reasons]

@@ -920,15 +920,10 @@ def _infinity_segments(
     out: list[SegmentReport] = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UnevaluatedExpressionWarning)
-        for index, grid, maya_mode, houdini_mode, gap in (
-            (-1, pre, maya.pre_infinity, houdini.before, False),
-            (
-                len(frames) - 1,
-                post,
-                maya.post_infinity,
-                houdini.after,
-                houdini.last_expression_unevaluated,
-            ),
+        gap = bridge.has_gaps(houdini)
+        for index, grid, maya_mode, houdini_mode in (
+            (-1, pre, maya.pre_infinity, houdini.before),
+            (len(frames) - 1, post, maya.post_infinity, houdini.after),
         ):
             if grid.size:
                 m, h = evaluate(grid)
