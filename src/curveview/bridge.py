@@ -628,19 +628,18 @@ def compare(
 
     segments: list[SegmentReport] = []
     keys_match = _keys_match(curve, channel)
-    if len(pre_frames):
-        mask = all_frames < frames[0]
+    gaps = has_gaps(channel)
+
+    def infinity(index: int, mask: NDArray[np.bool_], maya_mode: str, houdini_mode: str) -> None:
+        values = (maya_values[mask], houdini_values[mask])
         segments.append(
             infinity_segment(
-                -1,
-                all_frames[mask],
-                diff[mask],
-                curve.pre_infinity,
-                channel.before,
-                values=(maya_values[mask], houdini_values[mask]),
-                houdini_gap=has_gaps(channel),
+                index, all_frames[mask], diff[mask], maya_mode, houdini_mode, values, gaps
             )
         )
+
+    if len(pre_frames):
+        infinity(-1, all_frames < frames[0], curve.pre_infinity, channel.before)
     if n > 1:
         # Per-segment largest difference and its frame, in one vectorised pass:
         # the keyed part of the grid is sorted, so each segment is a contiguous run.
@@ -720,18 +719,7 @@ def compare(
             last.part,
         )
     if len(post_frames):
-        mask = all_frames > frames[-1]
-        segments.append(
-            infinity_segment(
-                max(n - 1, 0),
-                all_frames[mask],
-                diff[mask],
-                curve.post_infinity,
-                channel.after,
-                values=(maya_values[mask], houdini_values[mask]),
-                houdini_gap=has_gaps(channel),
-            )
-        )
+        infinity(max(n - 1, 0), all_frames > frames[-1], curve.post_infinity, channel.after)
     err, at = _max_at(diff, all_frames, np.ones(all_frames.shape, dtype=bool))
     return Report(
         curve.name or channel.name,
