@@ -101,6 +101,8 @@ def render_png(
         If ``curve_name`` is not in the document.
     ValueError
         If the document has no curves or the size is not positive.
+    curveview.bridge.ConversionError
+        If the curve cannot be converted to the other package (a ValueError).
     curveview.FormatError
         If the PNG cannot be written.
     """

@@ -1001,7 +1001,10 @@ class MainWindow(QMainWindow):
         state = self.model.state()
         if state is None or state.n_keys == 0:
             return
-        grid = np.linspace(first, last, 600) if last > first else np.array([first])
+        if last <= first:  # one frame: the values a frame either side (1 is lost beside 1e20)
+            grow = max(1.0, 1e-6 * abs(first))
+            first, last = first - grow, last + grow
+        grid = np.linspace(first, last, 600)
         m, h = state.evaluate(grid)
         values = np.concatenate([m, h])
         if keys is not None and keys.size:
