@@ -97,6 +97,12 @@ def _stale_pixels_mid_drag(  # type: ignore[no-untyped-def]
     if pause:
         window.model.flush()
         QApplication.processEvents()
+    else:
+        # The mouse has not rested: no report may land between a view's two reads.  On a
+        # slow machine the reads (4x the pixels at 2x) took more than the model's 150 ms
+        # pause, the report came in mid-check, shaded the dragged segment and the strip's
+        # reads differed (2,380 bytes at 2x, found by the high-density run).
+        window.model._idle.stop()
     stale = _stale_pixels(window)
     send_mouse(viewport, QEvent.Type.MouseButtonRelease, pos, left, none)
     QApplication.processEvents()
