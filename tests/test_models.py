@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import curveview as cv
+from curveview.bridge import ConversionError, pair
 from curveview.maya import KeyArrays
 
 
@@ -45,6 +46,25 @@ from curveview.maya import KeyArrays
 def test_bad_values_raise_value_error_naming_them(make, fragment: str) -> None:  # type: ignore[no-untyped-def]
     with pytest.raises(ValueError, match=fragment):
         make()
+
+
+#: Two frames a double tells apart (1.001e15 and the next-but-one double after it) whose
+#: times in seconds, (F - 1) / 23.976, are the same double.
+FAR_FRAMES = (1001000000000000.0, 1001000000000000.125)
+
+
+def test_frames_whose_seconds_meet_make_no_channel() -> None:
+    """Found by probing the window with extreme files: such a channel evaluated 0/0 in the
+    span kernel, and an IndexError escaped to the window and the CLI."""
+    f0, f1 = FAR_FRAMES
+    assert f0 < f1 and (f0 - 1.0) / 23.976 == (f1 - 1.0) / 23.976  # the premise, in plain floats
+    keys = [cv.HoudiniKey(f0, 0.0), cv.HoudiniKey(f1, 1.0)]
+    with pytest.raises(ValueError, match=r"keys 0 and 1 .* fall on the same time"):
+        cv.HoudiniChannel(keys, fps=23.976)
+    # The Maya curve is valid (Maya counts frames), but it has no Houdini channel.
+    curve = cv.MayaCurve([cv.MayaKey(f0, 0.0), cv.MayaKey(f1, 1.0)], fps=23.976, name="far")
+    with pytest.raises(ConversionError, match=r"^far cannot be converted to Houdini: .*same time"):
+        pair(curve)
 
 
 def test_vertical_tangent_is_allowed_in_the_model() -> None:

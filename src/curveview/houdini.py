@@ -202,14 +202,25 @@ class HoudiniChannel:
                 raise ValueError(
                     f"channel {self.name!r}: key {i} must be a HoudiniKey, got {type(key).__name__}"
                 )
+        fps = check_fps(self.fps, f"channel {self.name!r}: fps")
+        previous = (keys[0].frame - 1.0) / fps if keys else 0.0
         for i in range(1, len(keys)):
             if not keys[i].frame > keys[i - 1].frame:
                 raise ValueError(
                     f"channel {self.name!r}: keys out of time order: key {i} at frame {keys[i].frame:g} "
                     f"does not come after key {i - 1} at frame {keys[i - 1].frame:g}"
                 )
+            # As :attr:`seconds` computes them: frames a few ulps apart can meet in seconds.
+            seconds = (keys[i].frame - 1.0) / fps
+            if not seconds > previous:
+                raise ValueError(
+                    f"channel {self.name!r}: keys {i - 1} and {i} (frames {keys[i - 1].frame!r} and "
+                    f"{keys[i].frame!r}) fall on the same time, {seconds!r} s at {fps:g} fps: "
+                    "(F - 1) / fps keeps too few digits to tell them apart"
+                )
+            previous = seconds
         set_(self, "keys", keys)
-        set_(self, "fps", check_fps(self.fps, f"channel {self.name!r}: fps"))
+        set_(self, "fps", fps)
         set_(self, "default", finite(self.default, f"channel {self.name!r}: default"))
         for attr in ("before", "after"):
             mode = choice(

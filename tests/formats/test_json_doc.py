@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import curveview as cv
@@ -158,6 +158,7 @@ def maya_curves(draw: st.DrawFn) -> cv.MayaCurve:
 
 @st.composite
 def houdini_channels(draw: st.DrawFn) -> cv.HoudiniChannel:
+    fps = draw(st.floats(min_value=1, max_value=240))
     frames = sorted(
         draw(
             st.sets(
@@ -165,6 +166,10 @@ def houdini_channels(draw: st.DrawFn) -> cv.HoudiniChannel:
             )
         )
     )
+    # Distinct frames can meet in seconds, (F - 1) / fps (0 and 1e-52 both give -1 / fps):
+    # no Houdini channel holds those keys.
+    seconds = [(f - 1.0) / fps for f in frames]
+    assume(all(b > a for a, b in zip(seconds, seconds[1:])))
     keys = [
         cv.HoudiniKey(
             f,
@@ -184,7 +189,7 @@ def houdini_channels(draw: st.DrawFn) -> cv.HoudiniChannel:
     ]
     return cv.HoudiniChannel(
         keys,
-        fps=draw(st.floats(min_value=1, max_value=240)),
+        fps=fps,
         before=draw(st.sampled_from(EXTRAPOLATIONS)),
         after=draw(st.sampled_from(EXTRAPOLATIONS)),
         name=draw(st.text(max_size=12)),

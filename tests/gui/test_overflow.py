@@ -145,3 +145,23 @@ def test_a_typed_value_near_the_double_range_keeps_the_views_finite(window: Main
         (x0, x1), (y0, y1) = vb.viewRange()
         assert all(math.isfinite(v) for v in (x0, x1, y0, y1, x1 - x0, y1 - y0)), vb
     assert window.errors == []
+
+
+def test_a_curve_whose_frames_meet_in_seconds_opens_with_its_reason(
+    window: MainWindow, tmp_path: Path
+) -> None:
+    """Frames 1.001e15 and the next-but-one double are two frames for Maya but one time in
+    seconds at 23.976 fps: the channel cannot exist.  Found by probing with generated files:
+    the window raised an IndexError from the span kernel."""
+    f0, f1 = 1001000000000000.0, 1001000000000000.125
+    assert (f0 - 1.0) / 23.976 == (f1 - 1.0) / 23.976
+    far = MayaCurve([MayaKey(f0, 0.0), MayaKey(f1, 1.0)], fps=23.976, name="far")
+    path = tmp_path / "far.anim"
+    anim.write(cv.Document(curves=[far, GOOD.replace(fps=23.976)], fps=23.976), path)
+    assert window.open_path(path)
+    window.model.flush()
+    assert window.errors == []
+    assert "fall on the same time" in window.strip.header.text()
+    window.model.set_current(1)
+    window.model.flush()
+    assert window.model.state() is not None and window.table.table_model.rowCount() == 2
