@@ -628,7 +628,7 @@ def compare(
 
     segments: list[SegmentReport] = []
     keys_match = _keys_match(curve, channel)
-    gaps = has_gaps(channel)
+    gaps = channel.has_gaps
 
     def infinity(index: int, mask: NDArray[np.bool_], maya_mode: str, houdini_mode: str) -> None:
         values = (maya_values[mask], houdini_values[mask])
@@ -675,7 +675,7 @@ def compare(
                 )
                 gap = (
                     any(r.code == "unevaluated_expression" for r in segment.reasons)
-                    or (not keys_match and has_gaps(channel))
+                    or (not keys_match and channel.has_gaps)
                     or (i == n - 2 and channel.last_expression_unevaluated)  # at the last key
                 )
                 reason = not_finite_reason(
@@ -785,7 +785,7 @@ def infinity_segment(
         (an overflow) get a ``not_finite`` reason.
     houdini_gap
         True when the channel has parts Houdini evaluates and curveview does
-        not (:func:`has_gaps`): its NaNs here may be those (after an
+        not (:attr:`HoudiniChannel.has_gaps`): its NaNs here may be those (after an
         expression on the last key, or folded into one by a cycle), so only
         Maya's are counted.
     """
@@ -868,15 +868,6 @@ def not_finite_reason(where: str, samples: int, maya_bad: int, houdini_bad: int)
         f"{where}: {' and '.join(parts)} of its {samples} samples are not finite numbers (inf or NaN: "
         "the evaluation overflows double precision); those samples are not compared",
     )
-
-
-def has_gaps(channel: HoudiniChannel) -> bool:
-    """True when some part of the channel is an expression curveview does not evaluate.
-
-    Its samples there are NaN by design (drawn as a gap), and so are the
-    infinity samples that a cycle folds into it.
-    """
-    return None in channel.functions or channel.last_expression_unevaluated
 
 
 def _rel_diff(a: float, b: float) -> float:

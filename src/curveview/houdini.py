@@ -294,6 +294,15 @@ class HoudiniChannel:
         return bool(self.keys) and function_name(self.keys[-1].function) is None
 
     @cached_property
+    def has_gaps(self) -> bool:
+        """True when some part of the channel is an expression curveview does not evaluate.
+
+        Its samples there are NaN by design (drawn as a gap), and so are the
+        infinity samples that a cycle folds into it.
+        """
+        return None in self.functions or self.last_expression_unevaluated
+
+    @cached_property
     def warnings(self) -> tuple[str, ...]:
         """Messages about segments that are not evaluated (drawn as gaps)."""
         out = []
@@ -365,7 +374,7 @@ class HoudiniChannel:
         n = len(self.keys)
         if n == 0:
             return np.full(shape, self.default)
-        if None in self.functions or self.last_expression_unevaluated:
+        if self.has_gaps:
             for message in self.warnings:
                 warnings.warn(message, UnevaluatedExpressionWarning, stacklevel=2)
         t_first, t_last = self.seconds[0], self.seconds[-1]
@@ -418,7 +427,7 @@ class HoudiniChannel:
         or enough samples for the per-segment path).
         """
         t = (np.asarray(frames, dtype=np.float64) - 1.0) / self.fps  # as evaluate() makes seconds
-        if None in self.functions or self.last_expression_unevaluated:
+        if self.has_gaps:
             return None  # evaluate() warns about these
         if not kernels.takes_gathered_path(self.seconds, t):
             return None

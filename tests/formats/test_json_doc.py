@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -169,7 +170,7 @@ def houdini_channels(draw: st.DrawFn) -> cv.HoudiniChannel:
     # Distinct frames can meet in seconds, (F - 1) / fps (0 and 1e-52 both give -1 / fps):
     # no Houdini channel holds those keys.
     seconds = [(f - 1.0) / fps for f in frames]
-    assume(all(b > a for a, b in zip(seconds, seconds[1:])))
+    assume(all(b > a for a, b in itertools.pairwise(seconds)))
     keys = [
         cv.HoudiniKey(
             f,

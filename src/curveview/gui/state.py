@@ -920,7 +920,7 @@ def _infinity_segments(
     out: list[SegmentReport] = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UnevaluatedExpressionWarning)
-        gap = bridge.has_gaps(houdini)
+        gap = houdini.has_gaps
         for index, grid, maya_mode, houdini_mode in (
             (-1, pre, maya.pre_infinity, houdini.before),
             (len(frames) - 1, post, maya.post_infinity, houdini.after),
