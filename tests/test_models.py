@@ -280,3 +280,38 @@ def test_from_arrays_names_the_bad_key(field: str, index: int, bad: float, fragm
     getattr(arrays, field)[index] = bad
     with pytest.raises(ValueError, match=fragment):
         cv.MayaCurve.from_arrays(arrays, name="bad.curve")
+
+
+def test_with_keys_moves_each_keys_file_flags_with_it() -> None:
+    """Per-key metadata follows its key through an insertion and a deletion; a new key gets Maya's defaults."""
+    keys = [cv.MayaKey(f, 0.0) for f in (1.0, 10.0, 20.0)]
+    curve = cv.MayaCurve(
+        keys,
+        metadata={
+            "tangents_locked": [False, True, None],
+            "weights_locked": [True, False, False],
+            "breakdown": [False, True, False],
+            "tangent_words": {"in": {"2": "slow"}, "out": {0: "fast", 1: "global"}},
+            "units": "cm",
+        },
+    )
+    new = cv.MayaKey(15.0, 0.0)
+    inserted = curve.with_keys([keys[0], keys[1], new, keys[2]], [0, 1, None, 2])
+    meta = inserted.metadata
+    assert meta["tangents_locked"] == [False, True, True, None]
+    assert meta["weights_locked"] == [True, False, False, False]
+    assert meta["breakdown"] == [False, True, False, False]
+    assert meta["tangent_words"] == {"in": {3: "slow"}, "out": {0: "fast", 1: "global"}}
+    assert meta["units"] == "cm"
+    assert inserted.frames.tolist() == [1.0, 10.0, 15.0, 20.0]
+    deleted = curve.with_keys([keys[0], keys[2]], [0, 2])
+    assert deleted.metadata["tangents_locked"] == [False, None]
+    assert deleted.metadata["breakdown"] == [False, False]
+    assert deleted.metadata["tangent_words"] == {"in": {1: "slow"}, "out": {0: "fast"}}
+    only_middle = curve.with_keys([keys[1]], [1])
+    assert only_middle.metadata["tangent_words"] == {"out": {0: "global"}}
+    assert curve.metadata["tangents_locked"] == [False, True, None]  # the original is untouched
+    with pytest.raises(ValueError, match="origins for"):
+        curve.with_keys([keys[0]], [0, 1])
+    with pytest.raises(ValueError, match="outside"):
+        curve.with_keys([keys[0]], [3])

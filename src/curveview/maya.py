@@ -50,6 +50,15 @@ RECONSTRUCTED_TYPES = frozenset({"clamped", "plateau"})
 INFINITY_MODES: tuple[str, ...] = ("constant", "linear", "cycle", "cycle_relative", "oscillate")
 _INFINITY_ALIASES = {"cycleRelative": "cycle_relative", "cycle_offset": "cycle_relative"}
 
+#: Per-key flags that Maya files carry and evaluation does not use (``.anim``'s
+#: tanLocked, weightLocked and breakdown fields, ``.ma``'s ``.ktl .kwl .kbd``):
+#: ``metadata[name]`` is a list with one entry per key (a bool, or None where the
+#: file did not set it).  The value is what a key added in curveview gets, as in Maya.
+KEY_FLAGS: dict[str, bool] = {"tangents_locked": True, "weights_locked": False, "breakdown": False}
+#: Per-key metadata stored by side and key index, ``{"in": {index: word}, "out": {...}}``:
+#: the tangent words and codes a reader kept because the core has no type for them.
+KEY_INDEXED: tuple[str, ...] = ("tangent_words", "tangent_codes")
+
 #: Span kinds, as stored in :attr:`MayaCurve.span_kinds`.
 SPAN_CURVE, SPAN_LINEAR, SPAN_STEP, SPAN_STEPNEXT = 0, 1, 2, 3
 SPAN_KIND_NAMES = ("curve", "linear", "step", "stepnext")
@@ -237,6 +246,55 @@ def _optional_list(numbers: FloatArray) -> list[Any]:
     objects = numbers.astype(object)
     objects[np.isnan(numbers)] = None
     return list(objects.tolist())
+
+
+def reindex_key_metadata(
+    metadata: Mapping[str, Any], origins: Sequence[int | None], count: int
+) -> dict[str, Any]:
+    """A curve's metadata after its keys were re-ordered, added or removed.
+
+    Parameters
+    ----------
+    metadata
+        The curve's metadata, for its ``count`` keys.
+    origins
+        For each new key, its index among the old keys, or None for a new key.
+    count
+        How many keys the metadata describes.
+
+    Returns
+    -------
+    dict
+        A copy in which each :data:`KEY_FLAGS` list (when it has one entry per
+        old key) and each :data:`KEY_INDEXED` map follows its keys; a new key
+        gets the flag's value in :data:`KEY_FLAGS` and no kept word.  Other
+        entries are copied as they are.
+    """
+    out = dict(metadata)
+    for name, default in KEY_FLAGS.items():
+        flags = metadata.get(name)
+        if isinstance(flags, (list, tuple)) and len(flags) == count:
+            out[name] = [default if o is None else flags[o] for o in origins]
+    for name in KEY_INDEXED:
+        sides = metadata.get(name)
+        if not isinstance(sides, Mapping):
+            continue
+        moved: dict[str, dict[int, Any]] = {}
+        for side, found in sides.items():
+            if not isinstance(found, Mapping):
+                continue
+            # (A JSON document gives the indices back as strings.)
+            by_index = {int(i): v for i, v in found.items() if str(i).isdigit()}
+            kept = {
+                j: by_index[o] for j, o in enumerate(origins) if o is not None and o in by_index
+            }
+            if kept:
+                moved[side] = kept
+        if moved:
+            out[name] = moved
+        else:
+            out.pop(name, None)
+    return out
 
 
 class LazyKeys(Sequence[MayaKey]):
@@ -657,6 +715,41 @@ class MayaCurve:
         }
         fields.update(changes)
         return MayaCurve(**fields)
+
+    def with_keys(self, keys: Sequence[MayaKey], origins: Sequence[int | None]) -> MayaCurve:
+        """A copy with other keys (some added or removed), each keeping its own per-key metadata.
+
+        ``replace(keys=...)`` keeps the metadata as it is, which is right only
+        while the keys keep their indices; after an insertion or a deletion
+        the per-key lists of :data:`KEY_FLAGS` and the index maps of
+        :data:`KEY_INDEXED` would describe the wrong keys.
+
+        Parameters
+        ----------
+        keys
+            The new keys, in time order.
+        origins
+            For each new key, the index in this curve of the key it is (moved
+            or edited), or None for a key that is new: a new key gets
+            :data:`KEY_FLAGS`' values and no kept word.
+
+        Returns
+        -------
+        MayaCurve
+            The curve with ``keys`` and its metadata re-indexed.
+
+        Raises
+        ------
+        ValueError
+            If ``origins`` is not one entry per key, or names a key this curve
+            does not have.
+        """
+        if len(origins) != len(keys):
+            raise ValueError(f"{len(origins)} origins for {len(keys)} keys")
+        count = len(self.keys)
+        if any(o is not None and not 0 <= o < count for o in origins):
+            raise ValueError(f"an origin is outside this curve's {count} keys")
+        return self.replace(keys=keys, metadata=reindex_key_metadata(self.metadata, origins, count))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, MayaCurve):

@@ -517,3 +517,14 @@ def test_shared_key_syntax_is_one_implementation() -> None:
 
     assert atom.parse_anim_data is anim.parse_anim_data
     assert atom.parse_structure is anim.parse_structure
+
+
+def test_kept_tangent_words_survive_a_json_round_trip(tmp_path: Path) -> None:
+    """A word the core has no type for is kept by key index; a JSON document gives the index back as a string."""
+    path = write_anim(tmp_path, anim_text("    1 0 spline slow 1 0 0;\n    2 1 auto auto 1 0 0;\n"))
+    document = cv.load(path)
+    assert document.curves[0].metadata["tangent_words"] == {"out": {0: "slow"}}
+    cv.save(document, tmp_path / "doc.json")
+    again = cv.load(tmp_path / "doc.json")
+    cv.save(again, tmp_path / "again.anim")
+    assert "1 0 spline slow 1 0 0;" in (tmp_path / "again.anim").read_text()

@@ -775,3 +775,25 @@ def test_progress_is_ignored_by_formats_that_do_not_report_it(tmp_path: Path) ->
     fractions: list[float] = []
     assert len(formats.load(path, progress=fractions.append).curves) == 2
     assert fractions == []
+
+
+def test_flags_the_scene_sets_reach_an_anim_file_and_the_others_get_mayas_defaults(
+    tmp_path: Path,
+) -> None:
+    """A ``.ma`` that sets a flag on some keys only: each key keeps its own in the ``.anim`` written.
+
+    The writer used to fall back to the defaults for every key as soon as one
+    key had no flag (``None``), losing the ones the scene set.
+    """
+    body = curve_ma(
+        "a",
+        'setAttr -s 3 ".ktv[0:2]" 1 0 2 1 3 0;\nsetAttr -s 3 ".ktl[0]" no;\n'
+        'setAttr -s 3 ".kwl[1]" yes;\nsetAttr -s 3 ".kbd[2]" yes;\n',
+    )
+    document = cv.load(write_ma(tmp_path, body))
+    out = tmp_path / "out.anim"
+    cv.save(document, out)
+    lines = [ln.strip().rstrip(";").split() for ln in out.read_text().splitlines()]
+    keys = [ln for ln in lines if len(ln) >= 7 and ln[0] in ("1", "2", "3")]
+    # frame value in out tanLocked weightLocked breakdown: Maya's defaults are 1 0 0.
+    assert [k[4:7] for k in keys] == [["0", "0", "0"], ["1", "1", "0"], ["1", "0", "1"]]

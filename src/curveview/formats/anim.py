@@ -29,7 +29,7 @@ The key syntax is shared with ``.atom`` (:mod:`curveview.formats.atom` imports
 from __future__ import annotations
 
 import re
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -54,7 +54,7 @@ from curveview.formats.maya_ascii import (
     tangent_type_index,
 )
 from curveview.houdini import HoudiniChannel
-from curveview.maya import TANGENT_TYPES, MayaCurve
+from curveview.maya import KEY_FLAGS, TANGENT_TYPES, MayaCurve, reindex_key_metadata
 from curveview.units import maya_unit_from_fps
 
 FloatArray = NDArray[np.float64]
@@ -821,14 +821,12 @@ def _output_kind(curve: MayaCurve, leaf: str) -> str:
     return "unitless"
 
 
-def _flags(curve: MayaCurve, name: str, count: int, default: bool) -> list[bool]:
-    values = curve.metadata.get(name) if isinstance(curve.metadata, dict) else None
-    if (
-        isinstance(values, list)
-        and len(values) == count
-        and all(isinstance(v, bool) for v in values)
-    ):
-        return values
+def _flags(curve: MayaCurve, name: str, count: int) -> list[bool]:
+    """A per-key flag (:data:`KEY_FLAGS`) for each key: the file's where it set one, else Maya's default."""
+    default = KEY_FLAGS[name]
+    values = curve.metadata.get(name) if isinstance(curve.metadata, Mapping) else None
+    if isinstance(values, (list, tuple)) and len(values) == count:
+        return [v if isinstance(v, bool) else default for v in values]
     return [default] * count
 
 
@@ -844,10 +842,11 @@ def key_lines(curve: MayaCurve) -> Iterator[str]:
     keys = curve.keys
     count = len(keys)
     tangents = curve.tangents if count else None
-    locked = _flags(curve, "tangents_locked", count, True)
-    weight_locked = _flags(curve, "weights_locked", count, False)
-    breakdown = _flags(curve, "breakdown", count, False)
-    words = curve.metadata.get("tangent_words", {}) if isinstance(curve.metadata, dict) else {}
+    locked = _flags(curve, "tangents_locked", count)
+    weight_locked = _flags(curve, "weights_locked", count)
+    breakdown = _flags(curve, "breakdown", count)
+    # (Re-indexed onto the same keys: the indices as ints, as a JSON document gives strings.)
+    words = reindex_key_metadata(curve.metadata, range(count), count).get("tangent_words", {})
     for i, key in enumerate(keys):
         sides = []
         extra: list[str] = []
