@@ -721,7 +721,9 @@ class EditorModel(QObject):
                     key = MayaKey(frame, value, "auto", "auto")
                 keys = list(state.maya.keys)
                 keys.insert(index, key)
-                source: Curve = state.maya.replace(keys=tuple(keys))
+                origins: list[int | None] = list(range(n))
+                origins.insert(index, None)
+                source: Curve = state.maya.with_keys(tuple(keys), origins)
             else:
                 slope = slope_frames * state.fps
                 function = state.houdini.keys[index - 1].function if 0 < index < n else "bezier()"
@@ -748,9 +750,17 @@ class EditorModel(QObject):
         if len(rows) >= state.n_keys:
             self.message.emit("A curve keeps at least one key")
             return False
-        keys = tuple(k for i, k in enumerate(state.source_keys) if i not in rows)
+        kept = [i for i in range(state.n_keys) if i not in rows]
+        keys = tuple(state.source_keys[i] for i in kept)
+        source = state.source
+        # A Maya key's flags (tangents locked, breakdown...) are per-key metadata: they follow it.
+        edited = (
+            source.with_keys(keys, kept)
+            if isinstance(source, MayaCurve)
+            else source.replace(keys=keys)
+        )
         text = "Delete key" if len(rows) == 1 else f"Delete {len(rows)} keys"
-        return self.edit_source(state.source.replace(keys=keys), text, selection=frozenset())
+        return self.edit_source(edited, text, selection=frozenset())
 
     def set_fps(self, fps: float) -> bool:
         """Change the document's frame rate: every curve is converted again.
@@ -790,6 +800,14 @@ def _handle_key(
     if tx <= 0.0:
         tx = 0.0
     other = "in" if side == "out" else "out"
+    # Maya's Lock Tangent Weight (the file's weightLock): a drag turns the handle, its length stays.
+    weight_locked = state.maya.weighted and state.key_flags(index).get("weights_locked") is True
+    if weight_locked:
+        # The key's own number where it has one (the resolved one can differ in its last bit).
+        stored = getattr(state.maya.keys[index], f"{side}_weight")
+        locked_weight = float(
+            getattr(state, f"maya_{side}_weight")[index] if stored is None else stored
+        )
     if package == MAYA:
         angle = (
             math.degrees(math.atan2(ty, tx))
@@ -797,6 +815,8 @@ def _handle_key(
             else float(getattr(state, f"maya_{side}_angle")[index])
         )
         weight = math.hypot(tx, ty)
+        if weight_locked:
+            weight = locked_weight
         key = source_key_with_maya_tangent(
             state, index, side, angle, weight if state.maya.weighted else None
         )
@@ -808,6 +828,13 @@ def _handle_key(
         seconds = max(tx / fps, 1e-9)
         slope = ty / seconds
         accel = math.hypot(seconds, ty)
+        if weight_locked:
+            angle = float(houdini_to_maya(slope, accel, fps)[0])
+            key = source_key_with_maya_tangent(state, index, side, angle, locked_weight)
+            if unify:  # the other side turns too, and keeps its weight
+                staged = state.with_source_keys(index, [key])[0]
+                key = source_key_with_maya_tangent(staged, index, other, angle, None)
+            return key
         if state.kind == MAYA and not state.maya.weighted:
             key = source_key_with_houdini_tangent(state, index, side, slope, None)
         else:

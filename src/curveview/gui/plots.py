@@ -966,6 +966,8 @@ class CurvePlot(pg.PlotWidget):
             smooth = abs(state.maya_in_angle[hit.index] - state.maya_out_angle[hit.index]) < 1e-9
         else:
             smooth = state.h_in_slope[hit.index] == state.h_out_slope[hit.index]
+        if state.key_flags(hit.index).get("tangents_locked") is False:
+            smooth = False  # Maya's broken tangents: each handle moves alone, however they lie
         self.model.begin_drag()
         self._grabbed = (hit.index, hit.side)
         return {
@@ -1159,7 +1161,22 @@ def hit_description(state: CurveState, hit: Hit) -> str:
         f" · out slope {state.h_out_slope[i]:.6g} accel {state.h_out_accel[i]:.6g}"
         + (f" · {function}" if function else ""),
     ]
+    flags = state.key_flags(i)
+    if flags:
+        lines.append("Maya file: " + " · ".join(_flag_words(flags)))
     return "\n".join(lines)
+
+
+def _flag_words(flags: dict[str, bool]) -> list[str]:
+    """A key's file flags in the Graph Editor's words (Break/Unify tangents, Lock/Free tangent weight)."""
+    words = []
+    if "tangents_locked" in flags:
+        words.append("tangents unified" if flags["tangents_locked"] else "tangents broken")
+    if "weights_locked" in flags:
+        words.append("weights locked" if flags["weights_locked"] else "weights free")
+    if flags.get("breakdown"):
+        words.append("breakdown")
+    return words
 
 
 def _skip_hover_while_dragging(scene: pg.GraphicsScene) -> None:

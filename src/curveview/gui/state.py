@@ -42,6 +42,7 @@ from curveview.houdini import (
     function_name,
 )
 from curveview.maya import (
+    KEY_FLAGS,
     RECONSTRUCTED_TYPES,
     SPAN_CURVE,
     SPAN_LINEAR,
@@ -271,6 +272,23 @@ class CurveState:
     def n_keys(self) -> int:
         """Number of keys."""
         return int(self.frames.size)
+
+    def key_flags(self, index: int) -> dict[str, bool]:
+        """The Maya file's per-key flags of key ``index`` (:data:`~curveview.maya.KEY_FLAGS`) that it set.
+
+        Empty for a Houdini source, a curve made in curveview, or a file that
+        did not set them.  ``tangents_locked`` False is Maya's broken tangents:
+        dragging one handle leaves the other where it is.
+        """
+        if self.kind != MAYA:
+            return {}
+        found: dict[str, bool] = {}
+        for name in KEY_FLAGS:
+            flags = self.maya.metadata.get(name)
+            if isinstance(flags, (list, tuple)) and len(flags) == self.n_keys:
+                if isinstance(flags[index], bool):
+                    found[name] = flags[index]
+        return found
 
     # -- geometry for drawing ---------------------------------------------------
 

@@ -1,0 +1,166 @@
+"""A Maya key's file flags (tangents locked, weights locked, breakdown) in the window.
+
+They are per-key metadata the core does not evaluate (``curveview.maya.KEY_FLAGS``).
+An insertion or a deletion used to leave them describing the wrong keys: after
+one inserted key, saving to ``.anim`` reset every key's flags to the defaults
+(broken tangents and breakdowns lost), and after a deletion the flags moved to
+the neighbouring keys.  Expected flags here are the file's own words, read back
+by key frame.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("PySide6.QtWidgets")
+
+from guihelpers import drag, scene_to_viewport
+from PySide6.QtCore import QPoint
+from PySide6.QtWidgets import QApplication
+
+import curveview as cv
+from curveview.gui.plots import Hit, hit_description
+from curveview.gui.window import MainWindow
+
+HEADER = (
+    "animVersion 1.1;\nmayaVersion 2024;\ntimeUnit film;\nlinearUnit cm;\nangularUnit deg;\n"
+    "startTime 1;\nendTime 40;\n"
+)
+#: frame -> (tanLocked, weightLocked, breakdown), as the file writes them.
+FLAGS = {1.0: "1 0 0", 10.0: "0 1 0", 20.0: "1 0 1", 30.0: "0 0 0", 40.0: "1 0 0"}
+KEYS = (
+    "    1 0 fixed fixed 1 0 0 0 3 0 3;\n"
+    # Broken, but both sides point the same way: a drag of one handle must leave the other.
+    "    10 5 fixed fixed 0 1 0 -20 3 -20 3;\n"
+    # Unified and aligned: a drag of one handle turns the other too.
+    "    20 2 fixed fixed 1 0 1 -10 3 -10 3;\n"
+    "    30 4 spline spline 0 0 0;\n"
+    "    40 0 fixed fixed 1 0 0 0 3 0 3;\n"
+)
+
+
+def write_file(tmp_path: Path) -> Path:
+    path = tmp_path / "flags.anim"
+    path.write_text(
+        HEADER + "anim translate.translateX translateX cube 0 1 0;\nanimData {\n  input time;\n"
+        "  output linear;\n  weighted 1;\n  preInfinity constant;\n  postInfinity constant;\n"
+        "  keys {\n" + KEYS + "  }\n}\n",
+        encoding="utf-8",
+    )
+    return path
+
+
+def written_flags(path: Path) -> dict[float, str]:
+    """frame -> the three flag fields of each key line of an ``.anim`` file."""
+    found = {}
+    inside = False
+    for line in path.read_text().splitlines():
+        words = line.strip().rstrip(";").split()
+        if words[:2] == ["keys", "{"]:
+            inside = True
+        elif words == ["}"]:
+            inside = False
+        elif inside:
+            found[float(words[0])] = " ".join(words[4:7])
+    return found
+
+
+@pytest.fixture()
+def flagged(window: MainWindow, tmp_path: Path) -> MainWindow:
+    assert window.open_path(write_file(tmp_path))
+    window.frame_all()
+    window.model.flush()
+    QApplication.processEvents()
+    return window
+
+
+def test_a_file_written_unchanged_keeps_every_keys_flags(
+    flagged: MainWindow, tmp_path: Path
+) -> None:
+    out = tmp_path / "same.anim"
+    assert flagged.save_to(out)
+    assert written_flags(out) == FLAGS
+
+
+def test_an_inserted_key_leaves_the_other_keys_flags_and_gets_mayas_defaults(
+    flagged: MainWindow, tmp_path: Path
+) -> None:
+    assert flagged.model.insert_key(15.0) == 2
+    out = tmp_path / "inserted.anim"
+    assert flagged.save_to(out)
+    assert written_flags(out) == {**FLAGS, 15.0: "1 0 0"}
+    flagged.model.undo_stack.undo()
+    again = tmp_path / "undone.anim"
+    assert flagged.save_to(again)
+    assert written_flags(again) == FLAGS
+
+
+def test_deleted_keys_take_their_flags_with_them(flagged: MainWindow, tmp_path: Path) -> None:
+    assert flagged.model.delete_keys([0, 2])
+    out = tmp_path / "deleted.anim"
+    assert flagged.save_to(out)
+    assert written_flags(out) == {f: w for f, w in FLAGS.items() if f not in (1.0, 20.0)}
+
+
+@pytest.mark.parametrize("package", ["maya", "houdini"])
+@pytest.mark.parametrize(("index", "turns_the_other_side"), [(1, False), (2, True)])
+def test_a_broken_key_stays_broken_when_one_handle_is_dragged(
+    flagged: MainWindow, package: str, index: int, turns_the_other_side: bool
+) -> None:
+    """Maya's broken tangents (tanLocked 0) move alone even when they happen to be aligned, in either plot."""
+    plot = flagged.maya_plot if package == "maya" else flagged.houdini_plot
+    flagged.model.set_selection({index})
+    QApplication.processEvents()
+    before = flagged.model.state()
+    in_angle, out_angle = before.maya_in_angle[index], before.maya_out_angle[index]
+    assert in_angle == out_angle
+    drawn = plot.handle_scene_pos(index, "out")  # (drawn lengthened when short on screen)
+    assert drawn is not None and plot.vb.sceneBoundingRect().contains(drawn)
+    start = scene_to_viewport(plot, drawn)
+    drag(plot, start, QPoint(start.x() + 4, start.y() + 30))
+    after = flagged.model.state()
+    assert after.maya_out_angle[index] != out_angle
+    if turns_the_other_side:
+        assert after.maya_in_angle[index] == pytest.approx(after.maya_out_angle[index], abs=1e-9)
+    else:
+        assert after.maya_in_angle[index] == in_angle
+
+
+@pytest.mark.parametrize("package", ["maya", "houdini"])
+@pytest.mark.parametrize(("index", "weight_locked"), [(1, True), (2, False)])
+def test_a_locked_weight_keeps_its_length_when_its_handle_is_dragged(
+    flagged: MainWindow, package: str, index: int, weight_locked: bool
+) -> None:
+    """Maya's Lock Tangent Weight (weightLocked 1): a drag changes the angle only, in either plot."""
+    plot = flagged.maya_plot if package == "maya" else flagged.houdini_plot
+    flagged.model.set_selection({index})
+    QApplication.processEvents()
+    before = flagged.model.state()
+    weight = before.maya_out_weight[index]
+    drawn = plot.handle_scene_pos(index, "out")
+    assert drawn is not None and plot.vb.sceneBoundingRect().contains(drawn)
+    start = scene_to_viewport(plot, drawn)
+    drag(plot, start, QPoint(start.x() + 25, start.y() + 20))
+    after = flagged.model.state()
+    assert after.maya_out_angle[index] != before.maya_out_angle[index]
+    if weight_locked:
+        assert after.maya_out_weight[index] == weight
+    else:
+        assert after.maya_out_weight[index] != pytest.approx(weight, rel=1e-3)
+    # Houdini's numbers are still the seed's conversion of Maya's.
+    slope, accel = cv.maya_to_houdini(
+        after.maya_out_angle[index], after.maya_out_weight[index], after.fps
+    )
+    assert after.h_out_slope[index] == pytest.approx(slope, abs=1e-9)
+    assert after.h_out_accel[index] == pytest.approx(accel, abs=1e-9)
+
+
+def test_the_tooltip_names_the_flags_in_the_graph_editors_words(flagged: MainWindow) -> None:
+    state = flagged.model.state()
+    assert "tangents broken · weights locked" in hit_description(state, Hit("key", 1))
+    assert "tangents unified · weights free · breakdown" in hit_description(state, Hit("key", 2))
+    demo = cv.MayaCurve([cv.MayaKey(1.0, 0.0), cv.MayaKey(2.0, 1.0)])
+    flagged.load_document(cv.Document(curves=[demo], fps=24.0, format="test"), None)
+    assert "Maya file" not in hit_description(flagged.model.state(), Hit("key", 0))
