@@ -920,6 +920,34 @@ def test_drop_a_file_opens_it(window: MainWindow, corpus: Path) -> None:
     assert window.curve_dock.names() == [c.name for c in cv.load(path).curves]
 
 
+def test_dropping_several_files_opens_the_first_and_says_so(
+    window: MainWindow, corpus: Path
+) -> None:
+    from PySide6.QtCore import QMimeData, QUrl
+    from PySide6.QtGui import QDropEvent
+
+    first = corpus / "houdini" / "sidefxlabs_splatter_sphere2.chn"
+    others = [
+        corpus / "maya" / "ssbh_editor_example.anim",
+        corpus / "maya" / "ssbh_editor_example.anim",
+    ]
+    mime = QMimeData()
+    mime.setUrls([QUrl.fromLocalFile(str(p)) for p in (first, *others)])
+    event = QDropEvent(
+        QPointF(50, 50),
+        Qt.DropAction.CopyAction,
+        mime,
+        Qt.MouseButton.LeftButton,
+        Qt.KeyboardModifier.NoModifier,
+    )
+    window.dropEvent(event)
+    for _ in range(5):
+        QApplication.processEvents()
+    assert window.path == first
+    message = window.statusBar().currentMessage()
+    assert "2 other dropped files not opened" in message and first.name in message
+
+
 def test_export_view_png(window: MainWindow, tmp_path: Path) -> None:
     """The view exports as a PNG with the plots' colours in it."""
     out = tmp_path / "view.png"

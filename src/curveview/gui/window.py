@@ -700,12 +700,22 @@ class MainWindow(QMainWindow):
             event.acceptProposedAction()
 
     def dropEvent(self, event: QDropEvent) -> None:
-        """Open the first dropped file."""
+        """Open the first dropped file (the window shows one file at a time)."""
         files = [u.toLocalFile() for u in event.mimeData().urls() if u.isLocalFile()]
         if files:
             event.acceptProposedAction()
             # Opened once the drop has returned: a long read must not hold the drag's source.
-            QTimer.singleShot(0, lambda: self.open_path(files[0]))
+            QTimer.singleShot(0, lambda: self._open_dropped(files))
+
+    def _open_dropped(self, files: list[str]) -> None:
+        opened = self.open_path(files[0])
+        if len(files) > 1:
+            others = len(files) - 1
+            self.status(
+                (f"Opened {Path(files[0]).name}; " if opened else "")
+                + f"{others} other dropped file{'s' if others > 1 else ''} not opened:"
+                " curveview shows one file at a time"
+            )
 
     def _update_title(self, *args: object) -> None:
         name = self.path.name if self.path else "demo"
