@@ -315,3 +315,23 @@ def test_with_keys_moves_each_keys_file_flags_with_it() -> None:
         curve.with_keys([keys[0]], [0, 1])
     with pytest.raises(ValueError, match="outside"):
         curve.with_keys([keys[0]], [3])
+
+
+def test_tangents_set_by_hand_lose_their_automatic_flags_only() -> None:
+    key = cv.HoudiniKey(
+        1.0,
+        0.0,
+        1.0,
+        1.0,
+        metadata={
+            "chn_options": ["untie", "ia", "oa", "autoslope", "ai", "ao"],
+            "auto": "mMv",
+            "tie": "a",
+        },
+    )
+    manual = cv.houdini.tangents_set_by_hand(key)
+    assert manual.metadata == {"chn_options": ["untie", "ia", "oa"], "auto": "v", "tie": "a"}
+    assert key.metadata["auto"] == "mMv"  # the original is untouched
+    assert cv.houdini.tangents_set_by_hand(manual) is manual
+    only_auto = cv.HoudiniKey(1.0, 0.0, metadata={"auto": "mMaA"})
+    assert cv.houdini.tangents_set_by_hand(only_auto).metadata == {}

@@ -18,7 +18,7 @@ from __future__ import annotations
 import re
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any
 
@@ -149,6 +149,37 @@ class HoudiniKey:
     def entering_value(self) -> float:
         """The value entering the key (``in_value`` if untied, else ``value``)."""
         return self.value if self.in_value is None else self.in_value
+
+
+#: The ``.chn`` segment option words that mark a key's slope and accels as automatic.
+AUTO_OPTION_WORDS = frozenset({"autoslope", "ai", "ao"})
+#: The hscript ``chkey -o`` letters of a key's automatic slopes and accels (in, out).
+AUTO_TANGENT_LETTERS = frozenset("mMaA")
+
+
+def tangents_set_by_hand(key: HoudiniKey) -> HoudiniKey:
+    """The key with its slopes and accels marked as set by hand: no automatic flag left on them.
+
+    Houdini's files mark automatic tangents (``.chn`` options ``autoslope ai
+    ao``, hscript ``-o mM``), and Houdini computes those itself: a file that
+    kept the mark on a tangent set in curveview would have Houdini replace the
+    number set.  Houdini's own editor turns Auto Slope off the same way when a
+    slope is set.  Other metadata is kept as it is.
+    """
+    metadata = dict(key.metadata)
+    options = metadata.get("chn_options")
+    if isinstance(options, list | tuple) and AUTO_OPTION_WORDS.intersection(options):
+        metadata["chn_options"] = [w for w in options if w not in AUTO_OPTION_WORDS]
+    letters = metadata.get("auto")
+    if isinstance(letters, str) and AUTO_TANGENT_LETTERS.intersection(letters):
+        kept = "".join(c for c in letters if c not in AUTO_TANGENT_LETTERS)
+        if kept:
+            metadata["auto"] = kept
+        else:
+            del metadata["auto"]
+    if metadata == key.metadata:
+        return key
+    return replace(key, metadata=metadata)
 
 
 def default_accel(seglen: ArrayLike, slope: ArrayLike) -> Any:

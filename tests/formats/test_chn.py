@@ -630,3 +630,22 @@ def test_segment_lengths_that_add_up_past_a_float_are_refused_at_their_line(
             chn.read(path)
     assert caught.value.line == 6
     assert "add up past what a float holds" in str(caught.value)
+
+
+def test_options_gain_the_untie_letters_the_numbers_need(tmp_path: Path) -> None:
+    """A key tied in the file whose slopes differ now is written untied; a key as read keeps its words."""
+    tied_then_edited = HoudiniKey(
+        1.0, 0.0, 1.0, 2.0, 0.5, 0.5, metadata={"chn_options": ["autoslope", "ai", "ao"]}
+    )
+    as_read = HoudiniKey(
+        13.0, 1.0, 3.0, 3.0, 0.5, 0.5, metadata={"chn_options": ["untie", "ia", "oa"]}
+    )
+    untied_value = HoudiniKey(25.0, 2.0, 0.0, 0.0, in_value=1.5, metadata={"chn_options": []})
+    channel = HoudiniChannel([tied_then_edited, as_read, untied_value], fps=24.0, name="n/tx")
+    out = tmp_path / "n.chn"
+    cv.save(cv.Document(curves=[channel], fps=24.0), out)
+    options = re.findall(r"options = \{ ([^}]*) \}", out.read_text())
+    assert options == ["untie is os autoslope ai ao", "untie ia oa", "untie iv ov"]
+    back = cv.load(out).curves[0]
+    assert [(k.in_slope, k.out_slope) for k in back.keys] == [(1.0, 2.0), (3.0, 3.0), (0.0, 0.0)]
+    assert back.keys[2].in_value == 1.5

@@ -399,3 +399,21 @@ def test_long_numbers_before_a_bad_one_fail_in_linear_time(tmp_path: Path) -> No
     with pytest.raises(cv.FormatError, match=r"long\.cmd:4: expected a finite number, got 'nan'"):
         cv.load(path)
     assert time.perf_counter() - start < 10.0
+
+
+def test_tie_letters_the_numbers_no_longer_allow_are_left_out(tmp_path: Path) -> None:
+    """``-T`` locks sides together in Houdini: a slope or value untied since the file was read is not tied."""
+    keys = [
+        HoudiniKey(1.0, 0.0, 1.0, 2.0, metadata={"tie": "amM", "auto": "mM"}),
+        HoudiniKey(13.0, 1.0, 3.0, 3.0, in_value=0.5, metadata={"tie": "avV"}),
+        HoudiniKey(25.0, 2.0, 0.0, 0.0, metadata={"tie": "a"}),
+    ]
+    out = tmp_path / "t.cmd"
+    cv.save(cv.Document(curves=[HoudiniChannel(keys, fps=24.0, name="n/tx")], fps=24.0), out)
+    words = [shlex.split(line) for line in out.read_text().splitlines() if line.startswith("chkey")]
+    ties = [w[w.index("-T") + 1] if "-T" in w else None for w in words]
+    assert ties == ["a", "a", "a"]
+    assert words[0][words[0].index("-o") + 1] == "mM"  # automatic flags are the model's to drop
+    back = cv.load(out).curves[0]
+    assert [(k.in_slope, k.out_slope) for k in back.keys] == [(1.0, 2.0), (3.0, 3.0), (0.0, 0.0)]
+    assert back.keys[1].entering_value == 0.5 and back.keys[1].value == 1.0

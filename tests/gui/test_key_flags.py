@@ -1,4 +1,5 @@
-"""A Maya key's file flags (tangents locked, weights locked, breakdown) in the window.
+"""A key's file flags in the window: Maya's tangents locked, weights locked and breakdown;
+Houdini's automatic tangents and tied sides.
 
 They are per-key metadata the core does not evaluate (``curveview.maya.KEY_FLAGS``).
 An insertion or a deletion used to leave them describing the wrong keys: after
@@ -6,10 +7,16 @@ one inserted key, saving to ``.anim`` reset every key's flags to the defaults
 (broken tangents and breakdowns lost), and after a deletion the flags moved to
 the neighbouring keys.  Expected flags here are the file's own words, read back
 by key frame.
+
+A Houdini key whose tangents the file marks automatic (``.chn`` ``autoslope ai
+ao``, hscript ``-o mM``) kept the mark after its slope was set in the window, so
+Houdini, which computes automatic tangents itself, would have replaced the
+number set.
 """
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -164,3 +171,76 @@ def test_the_tooltip_names_the_flags_in_the_graph_editors_words(flagged: MainWin
     demo = cv.MayaCurve([cv.MayaKey(1.0, 0.0), cv.MayaKey(2.0, 1.0)])
     flagged.load_document(cv.Document(curves=[demo], fps=24.0, format="test"), None)
     assert "Maya file" not in hit_description(flagged.model.state(), Hit("key", 0))
+
+
+CHN = """{
+    channel tx {
+      lefttype = extend
+      righttype = extend
+      flags = 0
+      segment { options = { autoslope ai ao } length = 0.5 value = 0 2 slope = 1 1 accel = 0.2 0.2 expr = bezier() }
+      segment { options = { autoslope ai ao } length = 0.5 value = 2 1 slope = 1 1 accel = 0.2 0.2 expr = bezier() }
+      segment { options = { autoslope ai ao } length = 0 value = 1 0 slope = 1 1 accel = 0.2 0.2 expr = bezier() }
+    }
+}
+"""
+
+
+def segment_options(path: Path) -> list[str]:
+    return [
+        " ".join(m.split())
+        for m in re.findall(r"segment \{ (?:options = \{ ([^}]*) \} )?", path.read_text())
+    ]
+
+
+def test_a_houdini_slope_set_by_hand_is_no_longer_automatic(
+    window: MainWindow, tmp_path: Path
+) -> None:
+    path = tmp_path / "node.chn"
+    path.write_text(CHN, encoding="utf-8")
+    assert window.open_path(path)
+    window.frame_all()
+    window.model.flush()
+    QApplication.processEvents()
+    assert segment_options(path) == ["autoslope ai ao"] * 3
+    plot = window.houdini_plot
+    window.model.set_selection({1})
+    QApplication.processEvents()
+    drawn = plot.handle_scene_pos(1, "out")
+    assert drawn is not None and plot.vb.sceneBoundingRect().contains(drawn)
+    start = scene_to_viewport(plot, drawn)
+    drag(plot, start, QPoint(start.x() + 10, start.y() + 25))
+    state = window.model.state()
+    assert state.h_out_slope[1] != 1.0
+    out = tmp_path / "saved.chn"
+    assert window.save_to(out)
+    # The dragged key's segment is the second; a smooth key turns both sides, so it stays tied.
+    assert segment_options(out) == ["autoslope ai ao", "", "autoslope ai ao"]
+    back = cv.load(out).curves[0]
+    assert back.keys[1].out_slope == state.h_out_slope[1]
+    assert back.keys[1].in_slope == state.h_in_slope[1]
+    # Moving a key leaves its tangents automatic: Houdini recomputes them for the new place.
+    window.model.move_keys({2: window.model.state().source_keys[2]}, 0.0, 0.5)
+    assert window.save_to(out)
+    assert segment_options(out) == ["autoslope ai ao", "", "autoslope ai ao"]
+
+
+def test_a_typed_slope_drops_the_hscript_auto_letters_of_that_key(
+    window: MainWindow, tmp_path: Path
+) -> None:
+    path = tmp_path / "node.cmd"
+    path.write_text(
+        "# curveview fps 24\nchblockbegin\nchadd -t 0 1 node tx\n"
+        "chkey -t 0 -v 0 -m 0 -a 0.3 -A 0.3 -T a -o mM -F 'bezier()' node/tx\n"
+        "chkey -t 1 -v 1 -m 0 -a 0.3 -A 0.3 -T a -o mM -F 'bezier()' node/tx\n"
+        "chblockend\n",
+        encoding="utf-8",
+    )
+    assert window.open_path(path)
+    window.model.set_number(0, "h_out_slope", "2.5")
+    out = tmp_path / "saved.cmd"
+    assert window.save_to(out)
+    lines = [ln.split() for ln in out.read_text().splitlines() if ln.startswith("chkey")]
+    assert ["-o" in words for words in lines] == [False, True]
+    assert all(words[words.index("-T") + 1] == "a" for words in lines)
+    assert cv.load(out).curves[0].keys[0].out_slope == 2.5

@@ -850,6 +850,9 @@ def format_number(x: float) -> str:
     return text[:-2] if text.endswith(".0") else text
 
 
+_UNTIE_LETTERS = ("iv", "ov", "is", "os", "ia", "oa")
+
+
 def _computed_options(key: HoudiniKey) -> list[str]:
     # Untie the value and slope where they differ at the key.  Houdini's own files
     # show differing in/out accels without any option (sidefxlabs_splatter_sphere2).
@@ -859,6 +862,26 @@ def _computed_options(key: HoudiniKey) -> list[str]:
     if key.in_slope != key.out_slope:
         letters += ["is", "os"]
     return ["untie", *letters] if letters else []
+
+
+def _options(key: HoudiniKey) -> list[str]:
+    """A segment's option words: the file's as read, with the untie letters the key's numbers now need.
+
+    A key whose values or slopes were tied in the file and differ now (an edit
+    in the window) would otherwise be written as tied, and Houdini locks tied
+    sides together.  Words the file had are kept, in its order, when nothing
+    is missing.
+    """
+    options = key.metadata.get("chn_options")
+    computed = _computed_options(key)
+    if not isinstance(options, list | tuple):
+        return computed
+    words = [str(w) for w in options]
+    if all(letter in words for letter in computed[1:]):
+        return words
+    untied = {w for w in words if w in _UNTIE_LETTERS} | set(computed[1:])
+    rest = [w for w in words if w != "untie" and w not in _UNTIE_LETTERS]
+    return ["untie", *(w for w in _UNTIE_LETTERS if w in untied), *rest]
 
 
 def _extrapolation_word(channel: HoudiniChannel, side: str, mode: str) -> str:
@@ -927,8 +950,7 @@ def format_channel(channel: HoudiniChannel, token: str) -> str:
             else:
                 length = 0.0
             parts = []
-            options = key.metadata.get("chn_options")
-            words = list(options) if isinstance(options, list | tuple) else _computed_options(key)
+            words = _options(key)
             if words:
                 parts.append(f"options = {{ {' '.join(words)} }}")
             parts.append(f"length = {format_number(length)}")

@@ -542,6 +542,24 @@ def _node_and_channel(name: str, index: int) -> tuple[str, str]:
     return (node or "."), chan
 
 
+def _tie_letters(key: HoudiniKey) -> str:
+    """The ``-T`` letters kept from the file, less those the key's numbers no longer allow.
+
+    Houdini locks tied sides together, so a value or slope tied in the file
+    and untied since (an edit in the window) is left out: the key is written
+    with both sides (``-V``, ``-M``) and Houdini keeps them apart.
+    """
+    tie = key.metadata.get("tie")
+    if not isinstance(tie, str):
+        return ""
+    dropped = set()
+    if key.entering_value != key.value:
+        dropped |= {"v", "V"}
+    if key.in_slope != key.out_slope:
+        dropped |= {"m", "M"}
+    return "".join(c for c in tie if c not in dropped)
+
+
 def format_channel(channel: HoudiniChannel, index: int = 0) -> list[str]:
     """``chadd`` and ``chkey`` lines for one channel, times in seconds, accels as resolved numbers."""
     node, chan = _node_and_channel(channel.name, index)
@@ -561,8 +579,8 @@ def format_channel(channel: HoudiniChannel, index: int = 0) -> list[str]:
         if key.out_slope != key.in_slope:
             parts += ["-M", format_number(key.out_slope)]
         parts += ["-a", format_number(in_acc[i]), "-A", format_number(out_acc[i])]
-        tie = key.metadata.get("tie")
-        if isinstance(tie, str) and tie:
+        tie = _tie_letters(key)
+        if tie:
             parts += ["-T", quote_word(tie)]
         auto = key.metadata.get("auto")
         if isinstance(auto, str) and auto:

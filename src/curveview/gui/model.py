@@ -44,7 +44,13 @@ from curveview.gui.state import (
     source_key_with_maya_tangent,
     source_kind,
 )
-from curveview.houdini import EXTRAPOLATIONS, FUNCTIONS, HoudiniChannel, HoudiniKey
+from curveview.houdini import (
+    EXTRAPOLATIONS,
+    FUNCTIONS,
+    HoudiniChannel,
+    HoudiniKey,
+    tangents_set_by_hand,
+)
 from curveview.maya import (
     INFINITY_MODES,
     SPAN_LINEAR,
@@ -404,6 +410,11 @@ class EditorModel(QObject):
         keys = [changes.get(i, state.source_keys[i]) for i in range(lo, hi + 1)]
         if all(k == state.source_keys[i] for i, k in zip(range(lo, hi + 1), keys, strict=True)):
             return True
+        if state.kind != MAYA:
+            keys = [
+                _tangents_by_hand(state.source_keys[i], k)
+                for i, k in zip(range(lo, hi + 1), keys, strict=True)
+            ]
         new_state, dirty = state.with_source_keys(lo, keys)
         self._push_state(state, new_state, dirty, text)
         return True
@@ -843,6 +854,18 @@ def _handle_key(
             staged = state.with_source_keys(index, [key])[0]
             key = source_key_with_houdini_tangent(staged, index, other, slope, None)
     return key
+
+
+def _tangents_by_hand(before: HoudiniKey, after: HoudiniKey) -> HoudiniKey:
+    """A Houdini key after an edit: no longer marked automatic where its slopes or accels changed."""
+    if (before.in_slope, before.out_slope, before.in_accel, before.out_accel) == (
+        after.in_slope,
+        after.out_slope,
+        after.in_accel,
+        after.out_accel,
+    ):
+        return after
+    return tangents_set_by_hand(after)
 
 
 def _fixed_side(state: CurveState, row: int, side: str, key: MayaKey) -> MayaKey:
