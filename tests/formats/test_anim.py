@@ -528,3 +528,17 @@ def test_kept_tangent_words_survive_a_json_round_trip(tmp_path: Path) -> None:
     again = cv.load(tmp_path / "doc.json")
     cv.save(again, tmp_path / "again.anim")
     assert "1 0 spline slow 1 0 0;" in (tmp_path / "again.anim").read_text()
+
+
+def test_kept_words_that_are_not_one_word_are_not_written(tmp_path: Path) -> None:
+    """Metadata from a hand-edited JSON document: a kept word that is no word gives the key's own type."""
+    curve = MayaCurve(
+        [MayaKey(1.0, 0.0, "spline", "spline"), MayaKey(2.0, 1.0, "auto", "auto")],
+        name="node.tx",
+        metadata={"tangent_words": {"in": {"0": 5}, "out": {"1": "slow; 3 4"}}},
+    )
+    out = tmp_path / "w.anim"
+    cv.save(cv.Document(curves=[curve], fps=24.0), out)
+    text = out.read_text()
+    assert "1 0 spline spline 1 0 0;" in text and "2 1 auto auto 1 0 0;" in text
+    assert cv.load(out).curves[0].keys == curve.keys

@@ -70,6 +70,8 @@ INFINITY_WORDS: dict[str, str] = {
     "oscillate": "oscillate",
 }
 _INFINITY_TO_WORD = {mode: word for word, mode in INFINITY_WORDS.items()}
+#: A kept tangent word that can be written back: one word of the key line's syntax.
+_WORD = re.compile(r"[A-Za-z_]\w*")
 _OUTPUT_KINDS = ("time", "linear", "angular", "unitless")
 _FIXED = "fixed"
 
@@ -856,7 +858,14 @@ def key_lines(curve: MayaCurve) -> Iterator[str]:
             weight = getattr(key, f"{side}_weight")
             if angle is None and key_type != _FIXED:
                 original = words.get(side, {}).get(i) if isinstance(words, dict) else None
-                sides.append(original if original and core_type(original) == key_type else key_type)
+                if (
+                    isinstance(original, str)
+                    and _WORD.fullmatch(original)
+                    and core_type(original) == key_type
+                ):
+                    sides.append(original)
+                else:
+                    sides.append(key_type)
                 continue
             assert tangents is not None
             if angle is None:
