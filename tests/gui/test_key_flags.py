@@ -23,7 +23,7 @@ import pytest
 
 pytest.importorskip("PySide6.QtWidgets")
 
-from guihelpers import drag, scene_to_viewport
+from guihelpers import data_to_viewport, drag, scene_to_viewport
 from PySide6.QtCore import QPoint
 from PySide6.QtWidgets import QApplication
 
@@ -244,3 +244,49 @@ def test_a_typed_slope_drops_the_hscript_auto_letters_of_that_key(
     assert ["-o" in words for words in lines] == [False, True]
     assert all(words[words.index("-T") + 1] == "a" for words in lines)
     assert cv.load(out).curves[0].keys[0].out_slope == 2.5
+
+
+def test_a_breakdown_keeps_its_place_in_time_when_a_neighbour_is_dragged(
+    flagged: MainWindow,
+) -> None:
+    """Maya's breakdowns (green): dragging the regular key before one re-times it, its value stays."""
+    plot = flagged.maya_plot
+    styles = plot.keys.styles()
+    assert sorted(styles.tolist()).count(7) == 1  # the breakdown at frame 20, drawn green
+    before = flagged.model.state()
+    assert before.breakdowns is not None and before.breakdowns.tolist() == [
+        False,
+        False,
+        True,
+        False,
+        False,
+    ]
+    start = scene_to_viewport(plot, plot.key_scene_pos(1))
+    step = data_to_viewport(plot, 14.0, 5.0).x() - data_to_viewport(plot, 10.0, 5.0).x()
+    drag(plot, start, QPoint(start.x() + step, start.y()))
+    after = flagged.model.state()
+    moved = after.frames[1]
+    assert moved == 14.0  # snapped to a whole frame
+    # Halfway between keys 1 and 3 it was, halfway it stays: 14 + (30 - 14) / 2.
+    assert after.frames[2] == pytest.approx(22.0, abs=1e-12)
+    assert after.maya_values[2] == before.maya_values[2]
+    assert after.frames[3] == 30.0
+    assert flagged.model.undo_stack.count() == 1
+    # Dragged far past it, the key stops short of the next regular key, room left for the breakdown.
+    start = scene_to_viewport(plot, plot.key_scene_pos(1))
+    drag(plot, start, QPoint(start.x() + 20 * step, start.y()))
+    far = flagged.model.state()
+    assert far.frames[1] == 28.0 and 28.0 < far.frames[2] < 30.0
+    flagged.model.undo_stack.undo()
+    flagged.model.undo_stack.undo()
+    assert flagged.model.state().frames.tolist() == before.frames.tolist()
+
+
+def test_a_typed_frame_re_times_the_breakdowns_it_bounds(flagged: MainWindow) -> None:
+    flagged.model.set_number(3, "frame", "34")
+    state = flagged.model.state()
+    # The breakdown at 20 was halfway from 10 to 30: halfway from 10 to 34 now.
+    assert state.frames.tolist() == [1.0, 10.0, 22.0, 34.0, 40.0]
+    assert flagged.model.undo_stack.count() == 1
+    flagged.model.set_number(2, "frame", "25")  # a breakdown typed itself moves alone
+    assert flagged.model.state().frames.tolist() == [1.0, 10.0, 25.0, 34.0, 40.0]

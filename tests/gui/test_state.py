@@ -322,3 +322,23 @@ def test_window_report_of_gaps_and_overflows_is_compare(
             full = cv.compare(state.maya, state.houdini)
             assert_same_report(state.report, full)
             assert [r.code for r in state.report.reasons] == [r.code for r in full.reasons]
+
+
+def test_breakdowns_keep_their_proportional_place_between_regular_keys() -> None:
+    """Maya's breakdowns: re-timed between their bounding regular keys, unbounded ones stay (hand-worked)."""
+    from curveview.gui.state import breakdown_frames
+
+    frames = np.array([0.0, 10.0, 15.0, 20.0, 40.0, 50.0])
+    breakdowns = np.array([False, False, True, False, True, True])
+    # Key 1 moves 10 -> 14: key 2 sits halfway between keys 1 and 3, so 14 + (20 - 14) / 2.
+    assert breakdown_frames(frames, breakdowns, [1], 4.0) == {2: 17.0}
+    # Key 3 moves 20 -> 30: key 2 goes to 10 + 0.5 * 20; keys 4 and 5 have no regular key after them.
+    assert breakdown_frames(frames, breakdowns, [3], 10.0) == {2: 20.0}
+    # Only regular keys bound: a moved breakdown moves alone, the others follow keys 0 and 4.
+    three = np.array([False, True, True, True, False])
+    run = np.array([0.0, 10.0, 20.0, 30.0, 40.0])
+    assert breakdown_frames(run, three, [2], 5.0) == {}
+    # Key 0 moves 0 -> 5 with breakdown 2: keys 1 and 3 were 1/4 and 3/4 of the way from 0 to 40.
+    assert breakdown_frames(run, three, [0, 2], 5.0) == {1: 13.75, 3: 31.25}
+    # A move of zero puts every bounded breakdown back where it was.
+    assert breakdown_frames(run, three, [0, 4], 0.0) == {1: 10.0, 2: 20.0, 3: 30.0}

@@ -36,6 +36,7 @@ from curveview.gui.state import (
     Curve,
     CurveState,
     NonWeighted,
+    breakdown_frames,
     build_state,
     houdini_key_with_tangent,
     maya_key_with_tangent,
@@ -149,6 +150,7 @@ class EditorModel(QObject):
         self.non_weighted: NonWeighted = "default_accel"
         self._merge_counter = 0
         self._merge: int | None = None
+        self._drag_start: CurveState | None = None  # the state a drag started from
         #: The state whose comparison the views were last given (reportReady); None: no
         #: state (no curve, or one that cannot be converted); _NOTHING: none given yet.
         self._announced: object = _NOTHING
@@ -362,11 +364,13 @@ class EditorModel(QObject):
         """Start a drag: its edits merge into one undo step until :meth:`end_drag`."""
         self._merge_counter += 1
         self._merge = self._merge_counter
+        self._drag_start = self.state()
         return self._merge
 
     def end_drag(self) -> None:
         """End a drag; the comparison is brought up to date."""
         self._merge = None
+        self._drag_start = None
         self.flush()
 
     @property
@@ -436,12 +440,26 @@ class EditorModel(QObject):
         return True
 
     def move_keys(self, origins: dict[int, Any], dframe: float, dvalue: float) -> bool:
-        """Move keys (given as their source keys at the start of the drag) by a frame and value delta."""
+        """Move keys (given as their source keys at the start of the drag) by a frame and value delta.
+
+        Maya's breakdown keys between a moved key and the next regular key
+        keep their proportional place in time (:func:`breakdown_frames`),
+        measured from where the keys were when the drag started.
+        """
         try:
             changes = {i: moved_key(key, dframe, dvalue) for i, key in origins.items()}
         except ValueError as error:  # moved past the float range
             self.message.emit(f"Refused: {error}")
             return False
+        current = self.state()
+        start = self._drag_start if self.dragging else None
+        if start is None or current is None or start.n_keys != current.n_keys:
+            start = current
+        breakdowns = start.breakdowns if start is not None else None
+        if start is not None and breakdowns is not None:
+            placed = breakdown_frames(start.frames, breakdowns, list(origins), dframe)
+            for i, frame in placed.items():
+                changes[i] = replace(start.source_keys[i], frame=frame)
         return self.edit_keys(
             changes, "Move key" if len(changes) == 1 else f"Move {len(changes)} keys"
         )
@@ -489,7 +507,15 @@ class EditorModel(QObject):
         value = parse_number(text, label)
         try:
             new = self._typed_key(state, row, field, label, value)
-            applied = self._apply_keys({row: new}, f"Set {label} of key {row}")
+            changes = {row: new}
+            breakdowns = state.breakdowns
+            if (
+                field == "frame" and breakdowns is not None
+            ):  # Maya re-times the breakdowns it bounds
+                moved = new.frame - state.source_keys[row].frame
+                for i, frame in breakdown_frames(state.frames, breakdowns, [row], moved).items():
+                    changes[i] = replace(state.source_keys[i], frame=frame)
+            applied = self._apply_keys(changes, f"Set {label} of key {row}")
         except EditError:
             raise
         except ValueError as error:  # the number is fine, the key it makes is not (an overflow)

@@ -49,7 +49,13 @@ from curveview.gui.axis import Axis, axes
 from curveview.gui.items import BoundsCache, Markers, PixelCurve
 from curveview.gui.model import EditorModel
 from curveview.gui.sampling import Sampler
-from curveview.gui.state import MAYA, CurveState, function_label, tangent_type_label
+from curveview.gui.state import (
+    MAYA,
+    CurveState,
+    breakdown_frames,
+    function_label,
+    tangent_type_label,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -355,6 +361,10 @@ class CurvePlot(pg.PlotWidget):
                 ("d", 6, hollow, theme.KEY),  # 4: entering value, crowded
                 (symbol, 4, theme.KEY, theme.KEY),  # 5: a key, very crowded
                 ("d", 4, hollow, theme.KEY),  # 6: entering value, very crowded
+                # Maya's breakdown keys (green in its Graph Editor), at the three crowdings.
+                (symbol, theme.KEY_SIZE, theme.BREAKDOWN, "#101010"),  # 7
+                (symbol, 7, theme.BREAKDOWN, "#101010"),  # 8
+                (symbol, 4, theme.BREAKDOWN, theme.BREAKDOWN),  # 9
             ]
         )
         self.cursor = pg.InfiniteLine(
@@ -439,7 +449,11 @@ class CurvePlot(pg.PlotWidget):
             and geo.crowd == old.crowd
         )
         if not keys_as_drawn:
-            style = np.where(geo.selected_keys, 1, (0, 3, 5)[crowd]).astype(np.intp)
+            plain = (0, 3, 5)[crowd]
+            breakdowns = state.breakdowns if state is not None else None
+            if breakdowns is not None:
+                plain = np.where(breakdowns[geo.keys], (7, 8, 9)[crowd], plain)
+            style = np.where(geo.selected_keys, 1, plain).astype(np.intp)
             x, y = geo.key_x, geo.key_y
             untied = geo.key_in_y != y if self.package != MAYA else None
             if untied is not None and np.any(untied):
@@ -948,12 +962,19 @@ class CurvePlot(pg.PlotWidget):
             if hit.index not in self.model.selection:
                 self.model.set_selection({hit.index})
             origins = {i: state.source_keys[i] for i in sorted(self.model.selection)}
+            breakdowns = state.breakdowns
+            follow = (
+                ()
+                if breakdowns is None
+                else tuple(breakdown_frames(state.frames, breakdowns, list(origins), 0.0))
+            )
             self.model.begin_drag()
             return {
                 "mode": "key",
                 "start": start,
                 "vm": vm,
                 "grab": hit.index,
+                "follow": follow,
                 "origins": origins,
                 "frames": state.frames.copy(),
             }
@@ -1037,7 +1058,9 @@ class CurvePlot(pg.PlotWidget):
         dframe = x1 - x0
         if self.options.snap_frames:
             dframe = round(frames[grab] + dframe) - frames[grab]
-        lo, hi = _frame_delta_bounds(frames, sorted(origins), self.options.snap_frames)
+        lo, hi = _frame_delta_bounds(
+            frames, sorted(origins), self.options.snap_frames, drag.get("follow", ())
+        )
         dframe = min(max(dframe, lo), hi)
         self.model.move_keys(origins, float(dframe), float(y1 - y0))
 
@@ -1201,17 +1224,30 @@ def _pairs(
     return x, y
 
 
-def _frame_delta_bounds(frames: FloatArray, selected: list[int], snap: bool) -> tuple[float, float]:
-    """Range of frame deltas that keeps the selected keys strictly between their unselected neighbours."""
+def _frame_delta_bounds(
+    frames: FloatArray, selected: list[int], snap: bool, follow: object = ()
+) -> tuple[float, float]:
+    """Range of frame deltas that keeps the selected keys strictly between their unselected neighbours.
+
+    Keys in ``follow`` (Maya breakdowns re-timed by the move) are squeezed
+    instead: the limit is the first key past them, with room for each.
+    """
     sel = set(selected)
+    follows = set(follow)  # type: ignore[call-overload]
     lo, hi = -math.inf, math.inf
     gap = 1.0 if snap else 1e-3
     n = frames.size
     for i in selected:
-        if i > 0 and i - 1 not in sel:
-            lo = max(lo, frames[i - 1] - frames[i] + gap)
-        if i < n - 1 and i + 1 not in sel:
-            hi = min(hi, frames[i + 1] - frames[i] - gap)
+        j = i - 1
+        while j >= 0 and j in follows:
+            j -= 1
+        if j >= 0 and j not in sel:
+            lo = max(lo, frames[j] - frames[i] + gap * (i - j))
+        j = i + 1
+        while j < n and j in follows:
+            j += 1
+        if j < n and j not in sel:
+            hi = min(hi, frames[j] - frames[i] - gap * (j - i))
     if lo > hi:
         return 0.0, 0.0
     if snap:

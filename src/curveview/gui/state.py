@@ -290,6 +290,26 @@ class CurveState:
                     found[name] = flags[index]
         return found
 
+    @property
+    def breakdowns(self) -> NDArray[np.bool_] | None:
+        """Which keys the Maya file marks as breakdowns, or None when it marks none (or is not Maya).
+
+        Maya re-times a breakdown between two regular keys when either of them
+        moves in time (:func:`breakdown_frames`).
+        """
+        if self.kind != MAYA:
+            return None
+        flags = self.maya.metadata.get("breakdown")
+        if not isinstance(flags, (list, tuple)) or len(flags) != self.n_keys:
+            return None
+        global _last_breakdowns
+        if _last_breakdowns is not None and _last_breakdowns[0] is flags:
+            return _last_breakdowns[1]  # (the same list object: a drag keeps the metadata)
+        mask = np.fromiter((v is True for v in flags), dtype=bool, count=len(flags))
+        found = mask if mask.any() else None
+        _last_breakdowns = (flags, found)
+        return found
+
     # -- geometry for drawing ---------------------------------------------------
 
     def maya_handles(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
@@ -712,6 +732,53 @@ def _bind_rows(state: CurveState) -> None:
         setattr(state, name, state._block[row])
 
 
+#: The last breakdown flags list seen and its mask (a drag asks for it on every move).
+_last_breakdowns: tuple[object, NDArray[np.bool_] | None] | None = None
+
+
+def breakdown_frames(
+    frames: FloatArray, breakdowns: NDArray[np.bool_], moved: Sequence[int], dframe: float
+) -> dict[int, float]:
+    """Where Maya's breakdown keys go when keys ``moved`` move by ``dframe`` frames.
+
+    A breakdown between two regular keys keeps its proportional place in
+    time between them when either moves; a breakdown with no regular key on
+    one side does not move (Maya's "unbounded" breakdown), and neither does
+    one whose bounding keys stay, whatever other breakdowns do.  A moved
+    breakdown moves by ``dframe`` like any moved key.  Values are not changed.
+
+    Parameters
+    ----------
+    frames
+        Every key's frame before the move.
+    breakdowns
+        Which keys are breakdowns.
+    moved
+        The keys that move by ``dframe`` (the selection).
+    dframe
+        The move, in frames.
+
+    Returns
+    -------
+    dict
+        Key index -> new frame, for each breakdown that is re-timed.
+    """
+    moving = np.zeros(frames.size, bool)
+    moving[list(moved)] = True
+    anchors = np.flatnonzero(~breakdowns)
+    free = np.flatnonzero(breakdowns & ~moving)
+    j = np.searchsorted(anchors, free)
+    bounded = (j > 0) & (j < anchors.size)  # a breakdown with no regular key on one side stays
+    free, j = free[bounded], j[bounded]
+    left, right = anchors[j - 1], anchors[j]
+    follows = moving[left] | moving[right]
+    free, left, right = free[follows], left[follows], right[follows]
+    new = frames + np.where(moving, dframe, 0.0)
+    share = (frames[free] - frames[left]) / (frames[right] - frames[left])
+    placed = new[left] + share * (new[right] - new[left])
+    return dict(zip(free.tolist(), placed.tolist(), strict=True))
+
+
 def _with_keys(curve: Any, keys: Sequence[Any]) -> Any:
     """``curve.replace(keys=keys)`` without re-validating every key of a long curve.
 
@@ -1104,6 +1171,7 @@ __all__ = [
     "SPAN_LINEAR",
     "CurveState",
     "DiffReport",
+    "breakdown_frames",
     "build_state",
     "compute_report",
     "reconstructed_notes",

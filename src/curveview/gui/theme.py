@@ -19,6 +19,7 @@ DIFF = "#D55E00"  # Okabe–Ito vermillion
 DIFF_TEXT = "#F08A4B"  # the difference colour lightened, for text (the Differences rows)
 SELECT = "#F0E442"  # Okabe–Ito yellow
 KEY = "#F4F4F4"
+BREAKDOWN = "#009E73"  # Okabe–Ito bluish green: Maya's breakdown keys (green in its Graph Editor)
 INACTIVE = "#8A8A8A"  # handles that do not shape the curve (step, linear spans)
 #: Handles: each package's hue mixed with grey, so a long handle never reads as the curve.
 MAYA_HANDLE = "#CBA758"
