@@ -290,3 +290,31 @@ def test_a_typed_frame_re_times_the_breakdowns_it_bounds(flagged: MainWindow) ->
     assert flagged.model.undo_stack.count() == 1
     flagged.model.set_number(2, "frame", "25")  # a breakdown typed itself moves alone
     assert flagged.model.state().frames.tolist() == [1.0, 10.0, 25.0, 34.0, 40.0]
+
+
+def test_a_houdini_key_untied_in_the_file_moves_one_handle_alone(
+    window: MainWindow, tmp_path: Path
+) -> None:
+    """``untie is os`` on a key whose two slopes happen to be equal: Houdini moves one side only."""
+    path = tmp_path / "node.chn"
+    path.write_text(
+        CHN.replace(
+            "options = { autoslope ai ao } length = 0.5 value = 2 1",
+            "options = { untie is os } length = 0.5 value = 2 1",
+            1,
+        ),
+        encoding="utf-8",
+    )
+    assert window.open_path(path)
+    window.frame_all()
+    window.model.flush()
+    window.model.set_selection({1})
+    QApplication.processEvents()
+    before = window.model.state()
+    assert before.h_in_slope[1] == before.h_out_slope[1] == 1.0
+    assert "Houdini file: options { untie is os }" in hit_description(before, Hit("key", 1))
+    plot = window.houdini_plot
+    start = scene_to_viewport(plot, plot.handle_scene_pos(1, "out"))
+    drag(plot, start, QPoint(start.x() + 10, start.y() + 25))
+    after = window.model.state()
+    assert after.h_out_slope[1] != 1.0 and after.h_in_slope[1] == 1.0

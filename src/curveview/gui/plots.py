@@ -987,8 +987,10 @@ class CurvePlot(pg.PlotWidget):
             smooth = abs(state.maya_in_angle[hit.index] - state.maya_out_angle[hit.index]) < 1e-9
         else:
             smooth = state.h_in_slope[hit.index] == state.h_out_slope[hit.index]
-        if state.key_flags(hit.index).get("tangents_locked") is False:
-            smooth = False  # Maya's broken tangents: each handle moves alone, however they lie
+        if state.key_flags(hit.index).get(
+            "tangents_locked"
+        ) is False or state.slopes_untied_in_file(hit.index):
+            smooth = False  # broken (Maya) or untied (Houdini) in the file: each handle moves alone
         self.model.begin_drag()
         self._grabbed = (hit.index, hit.side)
         return {
@@ -1187,6 +1189,9 @@ def hit_description(state: CurveState, hit: Hit) -> str:
     flags = state.key_flags(i)
     if flags:
         lines.append("Maya file: " + " · ".join(_flag_words(flags)))
+    houdini_flags = state.file_flags_text(i)
+    if houdini_flags:
+        lines.append("Houdini file: " + houdini_flags)
     return "\n".join(lines)
 
 

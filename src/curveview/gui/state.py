@@ -290,6 +290,36 @@ class CurveState:
                     found[name] = flags[index]
         return found
 
+    def slopes_untied_in_file(self, index: int) -> bool:
+        """Whether a Houdini channel's file unties key ``index``'s slopes (``.chn`` ``untie is os``).
+
+        Houdini's editor then moves one handle alone, even where the two
+        slopes happen to be equal.
+        """
+        if self.kind == MAYA:
+            return False
+        options = self.houdini.keys[index].metadata.get("chn_options")
+        return (
+            isinstance(options, (list, tuple))
+            and "untie" in options
+            and ("is" in options or "os" in options)
+        )
+
+    def file_flags_text(self, index: int) -> str:
+        """Key ``index``'s flags as its Houdini file wrote them (``.chn`` options, hscript ``-T``/``-o``), or ""."""
+        if self.kind == MAYA:
+            return ""
+        metadata = self.houdini.keys[index].metadata
+        parts = []
+        options = metadata.get("chn_options")
+        if isinstance(options, (list, tuple)) and options:
+            parts.append("options { " + " ".join(str(w) for w in options) + " }")
+        for name, flag in (("tie", "-T"), ("auto", "-o")):
+            letters = metadata.get(name)
+            if isinstance(letters, str) and letters:
+                parts.append(f"{flag} {letters}")
+        return " · ".join(parts)
+
     @property
     def breakdowns(self) -> NDArray[np.bool_] | None:
         """Which keys the Maya file marks as breakdowns, or None when it marks none (or is not Maya).
