@@ -248,6 +248,11 @@ def _optional_list(numbers: FloatArray) -> list[Any]:
     return list(objects.tolist())
 
 
+def key_index_map(found: Mapping[Any, Any]) -> dict[int, Any]:
+    """One side of a :data:`KEY_INDEXED` map with int key indices (a JSON document gives strings)."""
+    return {int(i): v for i, v in found.items() if str(i).isdigit()}
+
+
 def reindex_key_metadata(
     metadata: Mapping[str, Any], origins: Sequence[int | None], count: int
 ) -> dict[str, Any]:
@@ -283,8 +288,7 @@ def reindex_key_metadata(
         for side, found in sides.items():
             if not isinstance(found, Mapping):
                 continue
-            # (A JSON document gives the indices back as strings.)
-            by_index = {int(i): v for i, v in found.items() if str(i).isdigit()}
+            by_index = key_index_map(found)
             kept = {
                 j: by_index[o] for j, o in enumerate(origins) if o is not None and o in by_index
             }

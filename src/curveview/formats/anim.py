@@ -54,7 +54,7 @@ from curveview.formats.maya_ascii import (
     tangent_type_index,
 )
 from curveview.houdini import HoudiniChannel
-from curveview.maya import KEY_FLAGS, TANGENT_TYPES, MayaCurve, reindex_key_metadata
+from curveview.maya import KEY_FLAGS, TANGENT_TYPES, MayaCurve, key_index_map
 from curveview.units import maya_unit_from_fps
 
 FloatArray = NDArray[np.float64]
@@ -847,8 +847,12 @@ def key_lines(curve: MayaCurve) -> Iterator[str]:
     locked = _flags(curve, "tangents_locked", count)
     weight_locked = _flags(curve, "weights_locked", count)
     breakdown = _flags(curve, "breakdown", count)
-    # (Re-indexed onto the same keys: the indices as ints, as a JSON document gives strings.)
-    words = reindex_key_metadata(curve.metadata, range(count), count).get("tangent_words", {})
+    kept = curve.metadata.get("tangent_words") if isinstance(curve.metadata, Mapping) else None
+    words = (
+        {side: key_index_map(found) for side, found in kept.items() if isinstance(found, Mapping)}
+        if isinstance(kept, Mapping)
+        else {}
+    )
     for i, key in enumerate(keys):
         sides = []
         extra: list[str] = []
