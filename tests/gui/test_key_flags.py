@@ -33,10 +33,17 @@ from curveview.gui.window import MainWindow
 
 HEADER = (
     "animVersion 1.1;\nmayaVersion 2024;\ntimeUnit film;\nlinearUnit cm;\nangularUnit deg;\n"
-    "startTime 1;\nendTime 40;\n"
+    "startTime 1;\nendTime 50;\n"
 )
 #: frame -> (tanLocked, weightLocked, breakdown), as the file writes them.
-FLAGS = {1.0: "1 0 0", 10.0: "0 1 0", 20.0: "1 0 1", 30.0: "0 0 0", 40.0: "1 0 0"}
+FLAGS = {
+    1.0: "1 0 0",
+    10.0: "0 1 0",
+    20.0: "1 0 1",
+    30.0: "0 0 0",
+    40.0: "1 0 0",
+    50.0: "1 1 0",
+}
 KEYS = (
     "    1 0 fixed fixed 1 0 0 0 3 0 3;\n"
     # Broken, but both sides point the same way: a drag of one handle must leave the other.
@@ -45,6 +52,8 @@ KEYS = (
     "    20 2 fixed fixed 1 0 1 -10 3 -10 3;\n"
     "    30 4 spline spline 0 0 0;\n"
     "    40 0 fixed fixed 1 0 0 0 3 0 3;\n"
+    # Unified, aligned and weights locked: a drag turns both sides and keeps both lengths.
+    "    50 1 fixed fixed 1 1 0 -15 2 -15 2.5;\n"
 )
 
 
@@ -136,16 +145,19 @@ def test_a_broken_key_stays_broken_when_one_handle_is_dragged(
 
 
 @pytest.mark.parametrize("package", ["maya", "houdini"])
-@pytest.mark.parametrize(("index", "weight_locked"), [(1, True), (2, False)])
+@pytest.mark.parametrize(("index", "weight_locked"), [(1, True), (2, False), (5, True)])
 def test_a_locked_weight_keeps_its_length_when_its_handle_is_dragged(
     flagged: MainWindow, package: str, index: int, weight_locked: bool
 ) -> None:
-    """Maya's Lock Tangent Weight (weightLocked 1): a drag changes the angle only, in either plot."""
+    """Maya's Lock Tangent Weight (weightLocked 1): a drag changes the angle only, in either plot.
+
+    Key 5 is also unified: its in side turns with the out side and keeps its own length.
+    """
     plot = flagged.maya_plot if package == "maya" else flagged.houdini_plot
     flagged.model.set_selection({index})
     QApplication.processEvents()
     before = flagged.model.state()
-    weight = before.maya_out_weight[index]
+    weight, in_weight = before.maya_out_weight[index], before.maya_in_weight[index]
     drawn = plot.handle_scene_pos(index, "out")
     assert drawn is not None and plot.vb.sceneBoundingRect().contains(drawn)
     start = scene_to_viewport(plot, drawn)
@@ -154,6 +166,11 @@ def test_a_locked_weight_keeps_its_length_when_its_handle_is_dragged(
     assert after.maya_out_angle[index] != before.maya_out_angle[index]
     if weight_locked:
         assert after.maya_out_weight[index] == weight
+        assert after.maya_in_weight[index] == pytest.approx(in_weight, rel=1e-12)
+        if index == 5:
+            assert after.maya_in_angle[index] == pytest.approx(
+                after.maya_out_angle[index], abs=1e-9
+            )
     else:
         assert after.maya_out_weight[index] != pytest.approx(weight, rel=1e-3)
     # Houdini's numbers are still the seed's conversion of Maya's.
@@ -260,6 +277,7 @@ def test_a_breakdown_keeps_its_place_in_time_when_a_neighbour_is_dragged(
         True,
         False,
         False,
+        False,
     ]
     start = scene_to_viewport(plot, plot.key_scene_pos(1))
     step = data_to_viewport(plot, 14.0, 5.0).x() - data_to_viewport(plot, 10.0, 5.0).x()
@@ -286,10 +304,10 @@ def test_a_typed_frame_re_times_the_breakdowns_it_bounds(flagged: MainWindow) ->
     flagged.model.set_number(3, "frame", "34")
     state = flagged.model.state()
     # The breakdown at 20 was halfway from 10 to 30: halfway from 10 to 34 now.
-    assert state.frames.tolist() == [1.0, 10.0, 22.0, 34.0, 40.0]
+    assert state.frames.tolist() == [1.0, 10.0, 22.0, 34.0, 40.0, 50.0]
     assert flagged.model.undo_stack.count() == 1
     flagged.model.set_number(2, "frame", "25")  # a breakdown typed itself moves alone
-    assert flagged.model.state().frames.tolist() == [1.0, 10.0, 25.0, 34.0, 40.0]
+    assert flagged.model.state().frames.tolist() == [1.0, 10.0, 25.0, 34.0, 40.0, 50.0]
 
 
 def test_a_houdini_key_untied_in_the_file_moves_one_handle_alone(
