@@ -335,3 +335,9 @@ def test_tangents_set_by_hand_lose_their_automatic_flags_only() -> None:
     assert cv.houdini.tangents_set_by_hand(manual) is manual
     only_auto = cv.HoudiniKey(1.0, 0.0, metadata={"auto": "mMaA"})
     assert cv.houdini.tangents_set_by_hand(only_auto).metadata == {}
+
+
+def test_tangents_set_by_hand_survive_odd_option_words() -> None:
+    """Options from a hand-edited JSON document may hold anything: only the automatic words go."""
+    key = cv.HoudiniKey(1.0, 0.0, metadata={"chn_options": [["x"], "autoslope", 3, "ai"]})
+    assert cv.houdini.tangents_set_by_hand(key).metadata == {"chn_options": [["x"], 3]}

@@ -157,6 +157,10 @@ AUTO_OPTION_WORDS = frozenset({"autoslope", "ai", "ao"})
 AUTO_TANGENT_LETTERS = frozenset("mMaA")
 
 
+def _is_auto_word(word: object) -> bool:
+    return isinstance(word, str) and word in AUTO_OPTION_WORDS
+
+
 def tangents_set_by_hand(key: HoudiniKey) -> HoudiniKey:
     """The key with its slopes and accels marked as set by hand: no automatic flag left on them.
 
@@ -168,8 +172,8 @@ def tangents_set_by_hand(key: HoudiniKey) -> HoudiniKey:
     """
     metadata = dict(key.metadata)
     options = metadata.get("chn_options")
-    if isinstance(options, list | tuple) and AUTO_OPTION_WORDS.intersection(options):
-        metadata["chn_options"] = [w for w in options if w not in AUTO_OPTION_WORDS]
+    if isinstance(options, list | tuple) and any(_is_auto_word(w) for w in options):
+        metadata["chn_options"] = [w for w in options if not _is_auto_word(w)]
     letters = metadata.get("auto")
     if isinstance(letters, str) and AUTO_TANGENT_LETTERS.intersection(letters):
         kept = "".join(c for c in letters if c not in AUTO_TANGENT_LETTERS)

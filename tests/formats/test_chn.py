@@ -649,3 +649,13 @@ def test_options_gain_the_untie_letters_the_numbers_need(tmp_path: Path) -> None
     back = cv.load(out).curves[0]
     assert [(k.in_slope, k.out_slope) for k in back.keys] == [(1.0, 2.0), (3.0, 3.0), (0.0, 0.0)]
     assert back.keys[2].in_value == 1.5
+
+
+def test_option_words_that_cannot_be_read_back_are_not_written(tmp_path: Path) -> None:
+    """Key metadata from a hand-edited JSON document: only words the reader reads back are written."""
+    key = HoudiniKey(1.0, 0.0, metadata={"chn_options": ["autoslope", ["x"], "a b", "}", 3, "ai"]})
+    channel = HoudiniChannel([key, HoudiniKey(13.0, 1.0)], fps=24.0, name="n/tx")
+    out = tmp_path / "n.chn"
+    cv.save(cv.Document(curves=[channel], fps=24.0), out)
+    assert re.findall(r"options = \{ ([^}]*) \}", out.read_text()) == ["autoslope ai"]
+    assert cv.load(out).curves[0].keys[0].metadata["chn_options"] == ["autoslope", "ai"]

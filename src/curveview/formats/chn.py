@@ -851,6 +851,8 @@ def format_number(x: float) -> str:
 
 
 _UNTIE_LETTERS = ("iv", "ov", "is", "os", "ia", "oa")
+#: An option word the reader can read back (its tokens, less the braces and '=' around them).
+_OPTION_WORD = re.compile(r'[^\s"{}=]\S*')
 
 
 def _computed_options(key: HoudiniKey) -> list[str]:
@@ -876,7 +878,8 @@ def _options(key: HoudiniKey) -> list[str]:
     computed = _computed_options(key)
     if not isinstance(options, list | tuple):
         return computed
-    words = [str(w) for w in options]
+    # (Anything else, from a hand-edited JSON document, would break the block's syntax.)
+    words = [w for w in options if isinstance(w, str) and _OPTION_WORD.fullmatch(w)]
     if all(letter in words for letter in computed[1:]):
         return words
     untied = {w for w in words if w in _UNTIE_LETTERS} | set(computed[1:])

@@ -455,11 +455,8 @@ class EditorModel(QObject):
         start = self._drag_start if self.dragging else None
         if start is None or current is None or start.n_keys != current.n_keys:
             start = current
-        breakdowns = start.breakdowns if start is not None else None
-        if start is not None and breakdowns is not None:
-            placed = breakdown_frames(start.frames, breakdowns, list(origins), dframe)
-            for i, frame in placed.items():
-                changes[i] = replace(start.source_keys[i], frame=frame)
+        if start is not None:
+            changes.update(_retimed_breakdowns(start, list(origins), dframe))
         return self.edit_keys(
             changes, "Move key" if len(changes) == 1 else f"Move {len(changes)} keys"
         )
@@ -508,13 +505,9 @@ class EditorModel(QObject):
         try:
             new = self._typed_key(state, row, field, label, value)
             changes = {row: new}
-            breakdowns = state.breakdowns
-            if (
-                field == "frame" and breakdowns is not None
-            ):  # Maya re-times the breakdowns it bounds
+            if field == "frame":  # Maya re-times the breakdowns the key bounds
                 moved = new.frame - state.source_keys[row].frame
-                for i, frame in breakdown_frames(state.frames, breakdowns, [row], moved).items():
-                    changes[i] = replace(state.source_keys[i], frame=frame)
+                changes.update(_retimed_breakdowns(state, [row], moved))
             applied = self._apply_keys(changes, f"Set {label} of key {row}")
         except EditError:
             raise
@@ -880,6 +873,15 @@ def _handle_key(
             staged = state.with_source_keys(index, [key])[0]
             key = source_key_with_houdini_tangent(staged, index, other, slope, None)
     return key
+
+
+def _retimed_breakdowns(state: CurveState, moved: list[int], dframe: float) -> dict[int, Any]:
+    """The source keys of the Maya breakdowns that keys ``moved`` re-time (:func:`breakdown_frames`)."""
+    breakdowns = state.breakdowns
+    if breakdowns is None:
+        return {}
+    placed = breakdown_frames(state.frames, breakdowns, moved, dframe)
+    return {i: replace(state.source_keys[i], frame=frame) for i, frame in placed.items()}
 
 
 def _tangents_by_hand(before: HoudiniKey, after: HoudiniKey) -> HoudiniKey:

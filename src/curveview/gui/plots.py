@@ -27,7 +27,7 @@ and Alt+right-drag zooms.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -987,9 +987,8 @@ class CurvePlot(pg.PlotWidget):
             smooth = abs(state.maya_in_angle[hit.index] - state.maya_out_angle[hit.index]) < 1e-9
         else:
             smooth = state.h_in_slope[hit.index] == state.h_out_slope[hit.index]
-        if state.key_flags(hit.index).get(
-            "tangents_locked"
-        ) is False or state.slopes_untied_in_file(hit.index):
+        broken = state.key_flags(hit.index).get("tangents_locked") is False
+        if broken or state.slopes_untied_in_file(hit.index):
             smooth = False  # broken (Maya) or untied (Houdini) in the file: each handle moves alone
         self.model.begin_drag()
         self._grabbed = (hit.index, hit.side)
@@ -1060,9 +1059,9 @@ class CurvePlot(pg.PlotWidget):
         dframe = x1 - x0
         if self.options.snap_frames:
             dframe = round(frames[grab] + dframe) - frames[grab]
-        lo, hi = _frame_delta_bounds(
-            frames, sorted(origins), self.options.snap_frames, drag.get("follow", ())
-        )
+        follow = drag.get("follow", ())
+        assert isinstance(follow, tuple)
+        lo, hi = _frame_delta_bounds(frames, sorted(origins), self.options.snap_frames, follow)
         dframe = min(max(dframe, lo), hi)
         self.model.move_keys(origins, float(dframe), float(y1 - y0))
 
@@ -1230,7 +1229,7 @@ def _pairs(
 
 
 def _frame_delta_bounds(
-    frames: FloatArray, selected: list[int], snap: bool, follow: object = ()
+    frames: FloatArray, selected: list[int], snap: bool, follow: Iterable[int] = ()
 ) -> tuple[float, float]:
     """Range of frame deltas that keeps the selected keys strictly between their unselected neighbours.
 
@@ -1238,7 +1237,7 @@ def _frame_delta_bounds(
     instead: the limit is the first key past them, with room for each.
     """
     sel = set(selected)
-    follows = set(follow)  # type: ignore[call-overload]
+    follows = set(follow)
     lo, hi = -math.inf, math.inf
     gap = 1.0 if snap else 1e-3
     n = frames.size
