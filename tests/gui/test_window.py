@@ -897,14 +897,13 @@ def test_run_shows_the_window_and_then_opens_the_file(
     assert seen[0] == ("first", None) and seen[-1] == ("later", path), seen
 
 
-def test_drop_a_file_opens_it(window: MainWindow, corpus: Path) -> None:
-    """Dropping a file on the window opens it (houdini/sidefxlabs_splatter_sphere2.chn)."""
+def drop_files(window: MainWindow, paths: list[Path]) -> None:
+    """A real QDropEvent of local files on the window."""
     from PySide6.QtCore import QMimeData, QUrl
     from PySide6.QtGui import QDropEvent
 
-    path = corpus / "houdini" / "sidefxlabs_splatter_sphere2.chn"
     mime = QMimeData()
-    mime.setUrls([QUrl.fromLocalFile(str(path))])
+    mime.setUrls([QUrl.fromLocalFile(str(p)) for p in paths])
     event = QDropEvent(
         QPointF(50, 50),
         Qt.DropAction.CopyAction,
@@ -913,6 +912,12 @@ def test_drop_a_file_opens_it(window: MainWindow, corpus: Path) -> None:
         Qt.KeyboardModifier.NoModifier,
     )
     window.dropEvent(event)
+
+
+def test_drop_a_file_opens_it(window: MainWindow, corpus: Path) -> None:
+    """Dropping a file on the window opens it (houdini/sidefxlabs_splatter_sphere2.chn)."""
+    path = corpus / "houdini" / "sidefxlabs_splatter_sphere2.chn"
+    drop_files(window, [path])
     assert window.path != path  # opened once the drop has returned
     for _ in range(5):
         QApplication.processEvents()
@@ -923,24 +928,9 @@ def test_drop_a_file_opens_it(window: MainWindow, corpus: Path) -> None:
 def test_dropping_several_files_opens_the_first_and_says_so(
     window: MainWindow, corpus: Path
 ) -> None:
-    from PySide6.QtCore import QMimeData, QUrl
-    from PySide6.QtGui import QDropEvent
-
     first = corpus / "houdini" / "sidefxlabs_splatter_sphere2.chn"
-    others = [
-        corpus / "maya" / "ssbh_editor_example.anim",
-        corpus / "maya" / "ssbh_editor_example.anim",
-    ]
-    mime = QMimeData()
-    mime.setUrls([QUrl.fromLocalFile(str(p)) for p in (first, *others)])
-    event = QDropEvent(
-        QPointF(50, 50),
-        Qt.DropAction.CopyAction,
-        mime,
-        Qt.MouseButton.LeftButton,
-        Qt.KeyboardModifier.NoModifier,
-    )
-    window.dropEvent(event)
+    other = corpus / "maya" / "ssbh_editor_example.anim"
+    drop_files(window, [first, other, other])
     for _ in range(5):
         QApplication.processEvents()
     assert window.path == first
