@@ -336,3 +336,57 @@ def test_a_houdini_key_untied_in_the_file_moves_one_handle_alone(
     drag(plot, start, QPoint(start.x() + 10, start.y() + 25))
     after = window.model.state()
     assert after.h_out_slope[1] != 1.0 and after.h_in_slope[1] == 1.0
+
+
+def test_the_tangents_menu_sets_mayas_key_flags_and_undo_takes_them_back(
+    flagged: MainWindow, tmp_path: Path
+) -> None:
+    """Break / Unify tangents, Lock / Free tangent weight, Convert to breakdown / key."""
+    from PySide6.QtWidgets import QMenu
+
+    model = flagged.model
+    model.set_selection({3, 4})
+    menu = QMenu()
+    flagged._fill_tangent_menu(menu)
+    actions = {a.text(): a for a in menu.actions() if a.text()}
+    for label in (
+        "Break tangents",
+        "Unify tangents",
+        "Lock tangent weight",
+        "Free tangent weight",
+        "Convert to breakdown",
+        "Convert to key",
+    ):
+        assert label in actions
+    before = model.state()
+    actions["Unify tangents"].trigger()
+    actions["Lock tangent weight"].trigger()
+    actions["Convert to breakdown"].trigger()
+    assert model.undo_stack.count() == 3
+    after = model.state()
+    assert after.frames.tolist() == before.frames.tolist()  # the curve is the same
+    assert after.maya_out_angle.tolist() == before.maya_out_angle.tolist()
+    out = tmp_path / "flags.anim"
+    assert flagged.save_to(out)
+    assert written_flags(out) == {**FLAGS, 30.0: "1 1 1", 40.0: "1 1 1"}
+    # Keys 2 and 3 are breakdowns now, between the regular keys at 10 and 50 (key 4 too).
+    model.set_number(5, "frame", "54")
+    frames = model.state().frames
+    assert frames[2] == pytest.approx(10 + (20 - 10) / 40 * 44, abs=1e-12)
+    assert frames[3] == pytest.approx(10 + (30 - 10) / 40 * 44, abs=1e-12)
+    assert frames[4] == pytest.approx(10 + (40 - 10) / 40 * 44, abs=1e-12)
+    for _ in range(4):
+        model.undo_stack.undo()
+    assert flagged.save_to(out)
+    assert written_flags(out) == FLAGS
+
+
+def test_key_flags_are_refused_on_a_houdini_channel(window: MainWindow, tmp_path: Path) -> None:
+    path = tmp_path / "node.chn"
+    path.write_text(CHN, encoding="utf-8")
+    assert window.open_path(path)
+    said: list[str] = []
+    window.model.message.connect(said.append)
+    assert not window.model.set_key_flag([0], "breakdown", True)
+    assert said and "Maya" in said[-1]
+    assert window.model.undo_stack.count() == 0

@@ -54,6 +54,7 @@ from curveview.houdini import (
 )
 from curveview.maya import (
     INFINITY_MODES,
+    KEY_FLAGS,
     SPAN_LINEAR,
     SPAN_STEP,
     SPAN_STEPNEXT,
@@ -84,6 +85,12 @@ NUMBER_FIELDS = (
     "out_ratio",
 )
 TEXT_FIELDS = ("in_type", "out_type", "function")
+#: Maya's Graph Editor names of the key flag commands (:meth:`EditorModel.set_key_flag`), in its order.
+FLAG_COMMANDS: dict[str, dict[bool, str]] = {
+    "tangents_locked": {False: "Break tangents", True: "Unify tangents"},
+    "weights_locked": {True: "Lock tangent weight", False: "Free tangent weight"},
+    "breakdown": {True: "Convert to breakdown", False: "Convert to key"},
+}
 
 
 class EditError(ValueError):
@@ -604,6 +611,39 @@ class EditorModel(QObject):
                 f"unknown tangent type {text!r}; expected one of {', '.join(TANGENT_TYPES)}"
             )
         self.set_tangent_type([row], side, name)
+
+    def set_key_flag(self, rows: Any, name: str, value: bool) -> bool:
+        """Set a Maya key flag (:data:`~curveview.maya.KEY_FLAGS`) on keys ``rows``; one undo step.
+
+        Maya's Graph Editor commands: Break / Unify Tangents (``tangents_locked``
+        False / True), Free / Lock Tangent Weight (``weights_locked``), Convert to
+        Breakdown / Key (``breakdown``).  Only the flag changes: the tangents
+        keep their numbers, so the curve is the same; what changes is how a drag
+        moves them (and where a breakdown goes when its neighbours move).
+        """
+        state = self.state()
+        if state is None:
+            return False
+        if state.kind != MAYA or name not in KEY_FLAGS:
+            self.message.emit("Key flags are Maya's: this is a Houdini channel")
+            return False
+        picked = sorted({int(r) for r in rows})
+        if not picked:
+            self.message.emit("Select keys first")
+            return False
+        n = state.n_keys
+        flags = state.maya.metadata.get(name)
+        new = list(flags) if isinstance(flags, (list, tuple)) and len(flags) == n else [None] * n
+        if all(new[r] is value for r in picked):
+            return True
+        for r in picked:
+            new[r] = bool(value)
+        metadata = {**state.maya.metadata, name: new}
+        what = FLAG_COMMANDS[name][value]
+        text = f"{what} ({len(picked)} key{'s' if len(picked) > 1 else ''})"
+        return self.edit_source(
+            state.maya.replace(metadata=metadata), text, selection=frozenset(self.selection)
+        )
 
     def set_tangent_type(self, rows: Any, side: str, tangent_type: str) -> bool:
         """Set the Maya tangent type of keys (``side`` ``"in"``, ``"out"`` or ``"both"``).

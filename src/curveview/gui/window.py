@@ -51,7 +51,7 @@ from curveview.document import Document, FormatError
 from curveview.gui import theme
 from curveview.gui.background import CancelledError, run_with_progress
 from curveview.gui.docks import CurveListDock, ReportDock
-from curveview.gui.model import EditorModel
+from curveview.gui.model import FLAG_COMMANDS, EditorModel
 from curveview.gui.plots import CurvePlot, PlotOptions
 from curveview.gui.ranges import padded_range
 from curveview.gui.sampling import Sampler
@@ -981,6 +981,13 @@ class MainWindow(QMainWindow):
                     suffix = "  (reconstructed)" if t in ("clamped", "plateau") else ""
                     sub.addAction(
                         t + suffix, lambda s=side, t=t: self.model.set_tangent_type(rows, s, t)
+                    )
+            # Maya's key flags: how a drag moves the tangents, and which keys are breakdowns.
+            for name, commands in FLAG_COMMANDS.items():
+                menu.addSeparator()
+                for value, label in commands.items():
+                    menu.addAction(
+                        label, lambda n=name, v=value: self.model.set_key_flag(rows, n, v)
                     )
         else:
             sub = menu.addMenu("Segment function")
