@@ -1088,7 +1088,9 @@ HELP_TEXT = """Mouse
   Middle-drag: pan;  right-drag or wheel: zoom
   Alt+left/middle-drag: pan, Alt+right-drag: zoom (Maya-style, View menu)
   Click or drag in the difference strip: move the time cursor
-  Hover a key or a handle: its numbers as Maya and as Houdini have them
+  Hover a key or a handle: its numbers as Maya and as Houdini have them, and its file flags
+  Right-click: tangent types (Houdini: functions), Maya's key flags (break / unify tangents,
+    lock / free weight, breakdown), delete, framing
 
 Keys
   F frame selection · A frame all · Delete delete keys · Ctrl+A select all
