@@ -3,7 +3,8 @@
 Hypothesis draws sequences of the edits the window makes (tangent types,
 functions, weighted, infinity, insert, delete, frame rate, moves, handle
 drags in either plot, typed numbers including extreme ones) on a weighted
-Maya curve, a non-weighted one and a Houdini channel with several
+Maya curve (also with Maya's per-key file flags: broken tangents, locked
+weights, breakdowns), a non-weighted one and a Houdini channel with several
 functions.  Each edit must be applied or refused with an :class:`EditError`;
 nothing else may escape (a ValueError escaping a mouse handler loses the
 move without a word).  Undoing every edit must give back the curves as they
@@ -25,7 +26,7 @@ from curveview.document import Document
 from curveview.gui.model import EditError, EditorModel
 from curveview.gui.table import FIELDS
 from curveview.houdini import EXTRAPOLATIONS, FUNCTIONS, HoudiniChannel, HoudiniKey
-from curveview.maya import INFINITY_MODES, TANGENT_TYPES
+from curveview.maya import INFINITY_MODES, KEY_FLAGS, TANGENT_TYPES
 
 
 def _documents() -> list[Document]:
@@ -44,7 +45,19 @@ def _documents() -> list[Document]:
         HoudiniKey(40, -1.0),
     ]
     channel = HoudiniChannel(keys, name="channel", before="cycle", after="oscillate")
+    # Maya's per-key file flags: broken tangents, locked weights, breakdowns (two runs of them).
+    n = len(weighted.keys)
+    flagged = weighted.replace(
+        name="flagged",
+        metadata={
+            "tangents_locked": [i % 3 != 1 for i in range(n)],
+            "weights_locked": [i % 2 == 0 for i in range(n)],
+            "breakdown": [i in (2, 3, 7, n - 1) for i in range(n)],
+            "tangent_words": {"in": {4: "slow"}},
+        },
+    )
     return [
+        Document(curves=[flagged], fps=24.0, format="test"),
         Document(curves=[weighted], fps=24.0, format="test"),
         Document(curves=[nonweighted], fps=24.0, format="test"),
         Document(curves=[channel], fps=24.0, format="test"),
@@ -79,6 +92,7 @@ EDITS = st.one_of(
         st.booleans(),
     ),
     st.tuples(st.just("number"), ROW, st.sampled_from(FIELDS), st.sampled_from(NUMBERS)),
+    st.tuples(st.just("flag"), ROW, st.sampled_from(sorted(KEY_FLAGS)), st.booleans()),
 )
 
 
@@ -106,6 +120,8 @@ def _apply(model: EditorModel, edit: tuple) -> None:  # type: ignore[type-arg]
         model.move_keys({row: state.source_keys[row]}, args[1], args[2])
     elif kind == "handle":
         model.set_handle(args[0], args[1] % n, args[2], args[3], args[4], unify=args[5])
+    elif kind == "flag":
+        model.set_key_flag([args[0] % n], args[1], args[2])
     else:
         model.set_number(args[0] % n, args[1], args[2])
 
@@ -131,11 +147,16 @@ def test_random_edits_are_applied_or_refused_and_undo_restores_the_file(
             pass
         state = model.state()
         assert state is not None and state.n_keys >= 1
+        for name in KEY_FLAGS:  # per-key flags stay one per key, whatever the edit
+            flags = state.source.metadata.get(name)
+            assert flags is None or len(flags) == state.n_keys
     model.flush()  # the comparison report of whatever the edits made
     assert model.state().report is not None  # type: ignore[union-attr]
     while model.undo_stack.canUndo():
         model.undo_stack.undo()
-    assert model.current_document().curves[0] == loaded
+    restored = model.current_document().curves[0]
+    assert restored == loaded
+    assert restored.metadata == loaded.metadata  # (curve equality leaves metadata out)
 
 
 @settings(max_examples=300, deadline=None)
