@@ -187,6 +187,19 @@ def check_views(window: MainWindow, paused: bool = True) -> None:
             assert hx.size == 0
             continue
         assert _same(hx, geometry.handle_x) and _same(hy, geometry.handle_y), plot.package
+        if plot.package == "maya":  # (the Houdini plot adds untied keys' entering values)
+            # Selected keys in the selection style; Maya's breakdowns in theirs (green).
+            styles = plot.keys.styles()
+            assert styles.size == geometry.keys.size
+            selected = np.isin(geometry.keys, sorted(model.selection))
+            breakdowns = state.breakdowns
+            breakdown = (
+                breakdowns[geometry.keys]
+                if breakdowns is not None
+                else np.zeros(selected.size, bool)
+            )
+            assert np.array_equal(styles == 1, selected)
+            assert np.array_equal(np.isin(styles, (7, 8, 9)), breakdown & ~selected)
         keys_shown, side = geometry.handle_key, geometry.handle_side
         offsets = state.maya_handles() if plot.package == "maya" else state.houdini_handles()
         dx = np.where(side == 0, offsets[0][keys_shown], offsets[2][keys_shown])
