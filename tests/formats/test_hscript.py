@@ -417,3 +417,22 @@ def test_tie_letters_the_numbers_no_longer_allow_are_left_out(tmp_path: Path) ->
     back = cv.load(out).curves[0]
     assert [(k.in_slope, k.out_slope) for k in back.keys] == [(1.0, 2.0), (3.0, 3.0), (0.0, 0.0)]
     assert back.keys[1].entering_value == 0.5 and back.keys[1].value == 1.0
+
+
+def test_both_sides_given_stay_untied_through_a_round_trip(tmp_path: Path) -> None:
+    """Houdini unties a key whose ``-m`` and ``-M`` (or ``-v`` and ``-V``) are both given, equal or not."""
+    path = tmp_path / "u.cmd"
+    path.write_text(
+        "# curveview fps 24\nchadd -t 0 1 n tx\n"
+        "chkey -t 0 -v 0 -m 1 -M 1 -a 0.3 -A 0.3 -F 'bezier()' n/tx\n"
+        "chkey -t 1 -v 2 -V 2 -m 0 -a 0.3 -A 0.3 -F 'bezier()' n/tx\n",
+        encoding="utf-8",
+    )
+    channel = cv.load(path).curves[0]
+    assert [k.metadata.get("untied") for k in channel.keys] == ["m", "v"]
+    out = tmp_path / "out.cmd"
+    cv.save(cv.Document(curves=[channel], fps=24.0), out)
+    lines = [shlex.split(ln) for ln in out.read_text().splitlines() if ln.startswith("chkey")]
+    assert lines[0][lines[0].index("-M") + 1] == "1" and "-V" not in lines[0]
+    assert lines[1][lines[1].index("-V") + 1] == "2" and "-M" not in lines[1]
+    assert [k.metadata.get("untied") for k in cv.load(out).curves[0].keys] == ["m", "v"]

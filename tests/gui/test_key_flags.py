@@ -390,3 +390,28 @@ def test_key_flags_are_refused_on_a_houdini_channel(window: MainWindow, tmp_path
     assert not window.model.set_key_flag([0], "breakdown", True)
     assert said and "Maya" in said[-1]
     assert window.model.undo_stack.count() == 0
+
+
+def test_an_hscript_key_given_both_slopes_moves_one_handle_alone(
+    window: MainWindow, tmp_path: Path
+) -> None:
+    path = tmp_path / "u.cmd"
+    path.write_text(
+        "# curveview fps 24\nchadd -t 0 1 n tx\n"
+        "chkey -t 0 -v 0 -m 0 -a 0.3 -A 0.3 -F 'bezier()' n/tx\n"
+        "chkey -t 0.5 -v 2 -m 1 -M 1 -a 0.2 -A 0.2 -F 'bezier()' n/tx\n"
+        "chkey -t 1 -v 0 -m 0 -a 0.3 -A 0.3 -F 'bezier()' n/tx\n",
+        encoding="utf-8",
+    )
+    assert window.open_path(path)
+    window.frame_all()
+    window.model.flush()
+    window.model.set_selection({1})
+    QApplication.processEvents()
+    state = window.model.state()
+    assert "-m and -M (untied)" in hit_description(state, Hit("key", 1))
+    plot = window.houdini_plot
+    start = scene_to_viewport(plot, plot.handle_scene_pos(1, "out"))
+    drag(plot, start, QPoint(start.x() + 10, start.y() + 25))
+    after = window.model.state()
+    assert after.h_out_slope[1] != 1.0 and after.h_in_slope[1] == 1.0

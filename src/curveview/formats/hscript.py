@@ -9,8 +9,10 @@
 
 ``chkey`` flags: ``-t`` seconds or ``-f`` frame; lowercase ``-v -m -a`` are
 the value, slope and accel entering the key, uppercase ``-V -M -A`` those
-leaving it; a missing one is tied to its other side.  ``-T`` (tie letters) and
-``-o`` (auto letters) are kept in key metadata and written back.  ``-F`` is the
+leaving it; a missing one is tied to its other side, and giving both unties
+them even where they are equal (kept as ``metadata["untied"]``, ``"v"``/``"m"``,
+and written back).  ``-T`` (tie letters) and ``-o`` (auto letters) are kept in
+key metadata and written back.  ``-F`` is the
 expression of the segment that follows the key.
 
 The frame rate comes from an ``fps N`` command, else from a ``# curveview fps
@@ -468,6 +470,10 @@ class _Reader:
                         f"chkey {letter} {accel!r}: expected an accel >= 0 (a handle length)",
                     )
             metadata: dict[str, Any] = {}
+            # Both sides given unties them in Houdini, even where they are equal.
+            untied = "".join(side for side in "vm" if side in f and side.upper() in f)
+            if untied:
+                metadata["untied"] = untied
             if "T" in f:
                 metadata["tie"] = f["T"]
             if "o" in f:
@@ -573,10 +579,12 @@ def format_channel(channel: HoudiniChannel, index: int = 0) -> list[str]:
     in_acc, out_acc = channel.accels
     for i, key in enumerate(keys):
         parts = ["chkey", "-t", format_number(seconds[i]), "-v", format_number(key.entering_value)]
-        if key.entering_value != key.value:
+        untied = key.metadata.get("untied")
+        untied = untied if isinstance(untied, str) else ""
+        if key.entering_value != key.value or "v" in untied:
             parts += ["-V", format_number(key.value)]
         parts += ["-m", format_number(key.in_slope)]
-        if key.out_slope != key.in_slope:
+        if key.out_slope != key.in_slope or "m" in untied:
             parts += ["-M", format_number(key.out_slope)]
         parts += ["-a", format_number(in_acc[i]), "-A", format_number(out_acc[i])]
         tie = _tie_letters(key)

@@ -291,19 +291,21 @@ class CurveState:
         return found
 
     def slopes_untied_in_file(self, index: int) -> bool:
-        """Whether a Houdini channel's file unties key ``index``'s slopes (``.chn`` ``untie is os``).
+        """Whether a Houdini channel's file unties key ``index``'s slopes (``.chn`` ``untie is os``, hscript ``-m`` and ``-M``).
 
         Houdini's editor then moves one handle alone, even where the two
         slopes happen to be equal.
         """
         if self.kind == MAYA:
             return False
-        options = self.houdini.keys[index].metadata.get("chn_options")
+        metadata = self.houdini.keys[index].metadata
+        options = metadata.get("chn_options")
+        untied = metadata.get("untied")  # hscript: both -m and -M given
         return (
             isinstance(options, (list, tuple))
             and "untie" in options
             and ("is" in options or "os" in options)
-        )
+        ) or (isinstance(untied, str) and "m" in untied)
 
     def file_flags_text(self, index: int) -> str:
         """Key ``index``'s flags as its Houdini file wrote them (``.chn`` options, hscript ``-T``/``-o``), or ""."""
@@ -318,6 +320,9 @@ class CurveState:
             letters = metadata.get(name)
             if isinstance(letters, str) and letters:
                 parts.append(f"{flag} {letters}")
+        untied = metadata.get("untied")
+        if isinstance(untied, str):
+            parts.extend(f"-{c} and -{c.upper()} (untied)" for c in untied if c in "vm")
         return " · ".join(parts)
 
     @property
