@@ -57,10 +57,10 @@ def _documents() -> list[Document]:
         },
     )
     return [
-        Document(curves=[flagged], fps=24.0, format="test"),
         Document(curves=[weighted], fps=24.0, format="test"),
         Document(curves=[nonweighted], fps=24.0, format="test"),
         Document(curves=[channel], fps=24.0, format="test"),
+        Document(curves=[flagged], fps=24.0, format="test"),  # (last: other tests index the others)
     ]
 
 
