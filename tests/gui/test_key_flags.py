@@ -83,12 +83,25 @@ def written_flags(path: Path) -> dict[float, str]:
     return found
 
 
-@pytest.fixture()
-def flagged(window: MainWindow, tmp_path: Path) -> MainWindow:
-    assert window.open_path(write_file(tmp_path))
+def open_framed(window: MainWindow, path: Path) -> None:
+    """Open a file through File > Open's code, framed, its comparison done."""
+    assert window.open_path(path)
     window.frame_all()
     window.model.flush()
     QApplication.processEvents()
+
+
+def drag_out_handle(plot, index: int, dx: int, dy: int) -> None:  # type: ignore[no-untyped-def]
+    """A real mouse drag of key ``index``'s out-handle, from where it is drawn, by (dx, dy) pixels."""
+    drawn = plot.handle_scene_pos(index, "out")  # (drawn lengthened when short on screen)
+    assert drawn is not None and plot.vb.sceneBoundingRect().contains(drawn)
+    start = scene_to_viewport(plot, drawn)
+    drag(plot, start, QPoint(start.x() + dx, start.y() + dy))
+
+
+@pytest.fixture()
+def flagged(window: MainWindow, tmp_path: Path) -> MainWindow:
+    open_framed(window, write_file(tmp_path))
     return window
 
 
@@ -132,10 +145,7 @@ def test_a_broken_key_stays_broken_when_one_handle_is_dragged(
     before = flagged.model.state()
     in_angle, out_angle = before.maya_in_angle[index], before.maya_out_angle[index]
     assert in_angle == out_angle
-    drawn = plot.handle_scene_pos(index, "out")  # (drawn lengthened when short on screen)
-    assert drawn is not None and plot.vb.sceneBoundingRect().contains(drawn)
-    start = scene_to_viewport(plot, drawn)
-    drag(plot, start, QPoint(start.x() + 4, start.y() + 30))
+    drag_out_handle(plot, index, 4, 30)
     after = flagged.model.state()
     assert after.maya_out_angle[index] != out_angle
     if turns_the_other_side:
@@ -158,10 +168,7 @@ def test_a_locked_weight_keeps_its_length_when_its_handle_is_dragged(
     QApplication.processEvents()
     before = flagged.model.state()
     weight, in_weight = before.maya_out_weight[index], before.maya_in_weight[index]
-    drawn = plot.handle_scene_pos(index, "out")
-    assert drawn is not None and plot.vb.sceneBoundingRect().contains(drawn)
-    start = scene_to_viewport(plot, drawn)
-    drag(plot, start, QPoint(start.x() + 25, start.y() + 20))
+    drag_out_handle(plot, index, 25, 20)
     after = flagged.model.state()
     assert after.maya_out_angle[index] != before.maya_out_angle[index]
     if weight_locked:
@@ -215,18 +222,12 @@ def test_a_houdini_slope_set_by_hand_is_no_longer_automatic(
 ) -> None:
     path = tmp_path / "node.chn"
     path.write_text(CHN, encoding="utf-8")
-    assert window.open_path(path)
-    window.frame_all()
-    window.model.flush()
-    QApplication.processEvents()
+    open_framed(window, path)
     assert segment_options(path) == ["autoslope ai ao"] * 3
     plot = window.houdini_plot
     window.model.set_selection({1})
     QApplication.processEvents()
-    drawn = plot.handle_scene_pos(1, "out")
-    assert drawn is not None and plot.vb.sceneBoundingRect().contains(drawn)
-    start = scene_to_viewport(plot, drawn)
-    drag(plot, start, QPoint(start.x() + 10, start.y() + 25))
+    drag_out_handle(plot, 1, 10, 25)
     state = window.model.state()
     assert state.h_out_slope[1] != 1.0
     out = tmp_path / "saved.chn"
@@ -310,34 +311,6 @@ def test_a_typed_frame_re_times_the_breakdowns_it_bounds(flagged: MainWindow) ->
     assert flagged.model.state().frames.tolist() == [1.0, 10.0, 25.0, 34.0, 40.0, 50.0]
 
 
-def test_a_houdini_key_untied_in_the_file_moves_one_handle_alone(
-    window: MainWindow, tmp_path: Path
-) -> None:
-    """``untie is os`` on a key whose two slopes happen to be equal: Houdini moves one side only."""
-    path = tmp_path / "node.chn"
-    path.write_text(
-        CHN.replace(
-            "options = { autoslope ai ao } length = 0.5 value = 2 1",
-            "options = { untie is os } length = 0.5 value = 2 1",
-            1,
-        ),
-        encoding="utf-8",
-    )
-    assert window.open_path(path)
-    window.frame_all()
-    window.model.flush()
-    window.model.set_selection({1})
-    QApplication.processEvents()
-    before = window.model.state()
-    assert before.h_in_slope[1] == before.h_out_slope[1] == 1.0
-    assert "Houdini file: options { untie is os }" in hit_description(before, Hit("key", 1))
-    plot = window.houdini_plot
-    start = scene_to_viewport(plot, plot.handle_scene_pos(1, "out"))
-    drag(plot, start, QPoint(start.x() + 10, start.y() + 25))
-    after = window.model.state()
-    assert after.h_out_slope[1] != 1.0 and after.h_in_slope[1] == 1.0
-
-
 def test_the_tangents_menu_sets_mayas_key_flags_and_undo_takes_them_back(
     flagged: MainWindow, tmp_path: Path
 ) -> None:
@@ -392,26 +365,40 @@ def test_key_flags_are_refused_on_a_houdini_channel(window: MainWindow, tmp_path
     assert window.model.undo_stack.count() == 0
 
 
-def test_an_hscript_key_given_both_slopes_moves_one_handle_alone(
-    window: MainWindow, tmp_path: Path
-) -> None:
-    path = tmp_path / "u.cmd"
-    path.write_text(
+#: Files whose key 1 has equal slopes its file unties, and what the key's tooltip says of it.
+UNTIED_SLOPES = {
+    "node.chn": (
+        CHN.replace(
+            "options = { autoslope ai ao } length = 0.5 value = 2 1",
+            "options = { untie is os } length = 0.5 value = 2 1",
+            1,
+        ),
+        "Houdini file: options { untie is os }",
+    ),
+    "u.cmd": (
         "# curveview fps 24\nchadd -t 0 1 n tx\n"
         "chkey -t 0 -v 0 -m 0 -a 0.3 -A 0.3 -F 'bezier()' n/tx\n"
         "chkey -t 0.5 -v 2 -m 1 -M 1 -a 0.2 -A 0.2 -F 'bezier()' n/tx\n"
         "chkey -t 1 -v 0 -m 0 -a 0.3 -A 0.3 -F 'bezier()' n/tx\n",
-        encoding="utf-8",
-    )
-    assert window.open_path(path)
-    window.frame_all()
-    window.model.flush()
+        "-m and -M (untied)",
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(UNTIED_SLOPES))
+def test_a_houdini_key_untied_in_its_file_moves_one_handle_alone(
+    window: MainWindow, tmp_path: Path, name: str
+) -> None:
+    """``.chn`` ``untie is os``, or hscript ``-m`` and ``-M`` both given, on equal slopes: one side moves."""
+    text, words = UNTIED_SLOPES[name]
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    open_framed(window, path)
     window.model.set_selection({1})
     QApplication.processEvents()
-    state = window.model.state()
-    assert "-m and -M (untied)" in hit_description(state, Hit("key", 1))
-    plot = window.houdini_plot
-    start = scene_to_viewport(plot, plot.handle_scene_pos(1, "out"))
-    drag(plot, start, QPoint(start.x() + 10, start.y() + 25))
+    before = window.model.state()
+    assert before.h_in_slope[1] == before.h_out_slope[1] == 1.0
+    assert words in hit_description(before, Hit("key", 1))
+    drag_out_handle(window.houdini_plot, 1, 10, 25)
     after = window.model.state()
     assert after.h_out_slope[1] != 1.0 and after.h_in_slope[1] == 1.0
