@@ -157,6 +157,28 @@ AUTO_OPTION_WORDS = frozenset({"autoslope", "ai", "ao"})
 AUTO_TANGENT_LETTERS = frozenset("mMaA")
 
 
+def untied_in_file(key: HoudiniKey) -> frozenset[str]:
+    """Which sides of ``key`` its file unties, whatever the numbers: ``"v"`` (values), ``"m"`` (slopes).
+
+    Houdini keeps an untied key's two sides apart even where they are equal:
+    ``.chn`` ``options = { untie iv ov is os ... }``, or hscript ``-v``/``-V``
+    and ``-m``/``-M`` both given (``metadata["untied"]``).  Each writer writes
+    these sides untied, and the window moves an untied key's handles one at a
+    time.
+    """
+    found = set()
+    options = key.metadata.get("chn_options")
+    if isinstance(options, list | tuple) and "untie" in options:
+        if "iv" in options or "ov" in options:
+            found.add("v")
+        if "is" in options or "os" in options:
+            found.add("m")
+    untied = key.metadata.get("untied")
+    if isinstance(untied, str):
+        found.update(c for c in untied if c in "vm")
+    return frozenset(found)
+
+
 def _is_auto_word(word: object) -> bool:
     return isinstance(word, str) and word in AUTO_OPTION_WORDS
 

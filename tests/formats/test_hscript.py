@@ -436,3 +436,18 @@ def test_both_sides_given_stay_untied_through_a_round_trip(tmp_path: Path) -> No
     assert lines[0][lines[0].index("-M") + 1] == "1" and "-V" not in lines[0]
     assert lines[1][lines[1].index("-V") + 1] == "2" and "-M" not in lines[1]
     assert [k.metadata.get("untied") for k in cv.load(out).curves[0].keys] == ["m", "v"]
+
+
+def test_untied_sides_cross_between_chn_and_hscript(tmp_path: Path) -> None:
+    """A side one format unties (equal numbers) is written untied by the other."""
+    from_hscript = HoudiniKey(1.0, 0.0, 1.0, 1.0, metadata={"untied": "m"})
+    from_chn = HoudiniKey(13.0, 1.0, 2.0, 2.0, metadata={"chn_options": ["untie", "iv", "ov"]})
+    channel = HoudiniChannel([from_hscript, from_chn], fps=24.0, name="n/tx")
+    cmd, chn_path = tmp_path / "x.cmd", tmp_path / "x.chn"
+    cv.save(cv.Document(curves=[channel], fps=24.0), cmd)
+    lines = [shlex.split(ln) for ln in cmd.read_text().splitlines() if ln.startswith("chkey")]
+    assert "-M" in lines[0] and "-V" not in lines[0]
+    assert "-V" in lines[1] and "-M" not in lines[1]
+    bare = HoudiniChannel([from_hscript, HoudiniKey(13.0, 1.0)], fps=24.0, name="n/tx")
+    cv.save(cv.Document(curves=[bare], fps=24.0), chn_path)
+    assert re.findall(r"options = \{ ([^}]*) \}", chn_path.read_text()) == ["untie is os"]

@@ -43,7 +43,13 @@ from numpy.typing import NDArray
 
 from curveview.document import Document, FormatError
 from curveview.formats._progress import Progress, ReadProgress, Stage
-from curveview.houdini import EXTRAPOLATIONS, HoudiniChannel, HoudiniKey, function_name
+from curveview.houdini import (
+    EXTRAPOLATIONS,
+    HoudiniChannel,
+    HoudiniKey,
+    function_name,
+    untied_in_file,
+)
 from curveview.units import check_fps
 
 FloatArray = NDArray[np.float64]
@@ -859,9 +865,10 @@ def _computed_options(key: HoudiniKey) -> list[str]:
     # Untie the value and slope where they differ at the key.  Houdini's own files
     # show differing in/out accels without any option (sidefxlabs_splatter_sphere2).
     letters = []
-    if key.in_value is not None and key.in_value != key.value:
+    untied = untied_in_file(key)  # (e.g. an hscript key given both -m and -M)
+    if (key.in_value is not None and key.in_value != key.value) or "v" in untied:
         letters += ["iv", "ov"]
-    if key.in_slope != key.out_slope:
+    if key.in_slope != key.out_slope or "m" in untied:
         letters += ["is", "os"]
     return ["untie", *letters] if letters else []
 
@@ -880,7 +887,9 @@ def _options(key: HoudiniKey) -> list[str]:
         return computed
     # (Anything else, from a hand-edited JSON document, would break the block's syntax.)
     words = [w for w in options if isinstance(w, str) and _OPTION_WORD.fullmatch(w)]
-    if all(letter in words for letter in computed[1:]):
+    # A side the file unties with one letter of its pair (``untie iv is ia``) is untied.
+    present = {w for w in words if w in _UNTIE_LETTERS} if "untie" in words else set()
+    if all({f"i{c[1]}", f"o{c[1]}"} & present for c in computed[1:]):
         return words
     untied = {w for w in words if w in _UNTIE_LETTERS} | set(computed[1:])
     rest = [w for w in words if w != "untie" and w not in _UNTIE_LETTERS]

@@ -41,7 +41,7 @@ from curveview.formats.chn import (
     format_number,
     frames_from_seconds,
 )
-from curveview.houdini import HoudiniChannel, HoudiniKey
+from curveview.houdini import HoudiniChannel, HoudiniKey, untied_in_file
 from curveview.units import check_fps
 
 DEFAULT_FPS = 24.0
@@ -579,8 +579,7 @@ def format_channel(channel: HoudiniChannel, index: int = 0) -> list[str]:
     in_acc, out_acc = channel.accels
     for i, key in enumerate(keys):
         parts = ["chkey", "-t", format_number(seconds[i]), "-v", format_number(key.entering_value)]
-        untied = key.metadata.get("untied")
-        untied = untied if isinstance(untied, str) else ""
+        untied = untied_in_file(key)  # (also a .chn key's untie letters)
         if key.entering_value != key.value or "v" in untied:
             parts += ["-V", format_number(key.value)]
         parts += ["-m", format_number(key.in_slope)]

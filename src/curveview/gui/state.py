@@ -40,6 +40,7 @@ from curveview.houdini import (
     HoudiniKey,
     UnevaluatedExpressionWarning,
     function_name,
+    untied_in_file,
 )
 from curveview.maya import (
     KEY_FLAGS,
@@ -298,14 +299,7 @@ class CurveState:
         """
         if self.kind == MAYA:
             return False
-        metadata = self.houdini.keys[index].metadata
-        options = metadata.get("chn_options")
-        untied = metadata.get("untied")  # hscript: both -m and -M given
-        return (
-            isinstance(options, (list, tuple))
-            and "untie" in options
-            and ("is" in options or "os" in options)
-        ) or (isinstance(untied, str) and "m" in untied)
+        return "m" in untied_in_file(self.houdini.keys[index])
 
     def file_flags_text(self, index: int) -> str:
         """Key ``index``'s flags as its Houdini file wrote them (``.chn`` options, hscript ``-T``/``-o``), or ""."""
