@@ -402,3 +402,11 @@ def test_a_houdini_key_untied_in_its_file_moves_one_handle_alone(
     drag_out_handle(window.houdini_plot, 1, 10, 25)
     after = window.model.state()
     assert after.h_out_slope[1] != 1.0 and after.h_in_slope[1] == 1.0
+
+
+def test_an_unknown_key_flag_is_a_programming_error_not_a_houdini_message(
+    flagged: MainWindow,
+) -> None:
+    with pytest.raises(ValueError, match="not a key flag"):
+        flagged.model.set_key_flag([0], "tangent_lock", True)
+    assert flagged.model.undo_stack.count() == 0

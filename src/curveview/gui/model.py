@@ -624,7 +624,9 @@ class EditorModel(QObject):
         state = self.state()
         if state is None:
             return False
-        if state.kind != MAYA or name not in KEY_FLAGS:
+        if name not in KEY_FLAGS:
+            raise ValueError(f"{name!r} is not a key flag; expected one of {', '.join(KEY_FLAGS)}")
+        if state.kind != MAYA:
             self.message.emit("Key flags are Maya's: this is a Houdini channel")
             return False
         picked = sorted({int(r) for r in rows})
