@@ -57,12 +57,12 @@ KEYS = (
 )
 
 
-def write_file(tmp_path: Path) -> Path:
+def write_file(tmp_path: Path, keys: str = KEYS) -> Path:
     path = tmp_path / "flags.anim"
     path.write_text(
         HEADER + "anim translate.translateX translateX cube 0 1 0;\nanimData {\n  input time;\n"
         "  output linear;\n  weighted 1;\n  preInfinity constant;\n  postInfinity constant;\n"
-        "  keys {\n" + KEYS + "  }\n}\n",
+        "  keys {\n" + keys + "  }\n}\n",
         encoding="utf-8",
     )
     return path
@@ -186,6 +186,50 @@ def test_a_locked_weight_keeps_its_length_when_its_handle_is_dragged(
     )
     assert after.h_out_slope[index] == pytest.approx(slope, abs=1e-9)
     assert after.h_out_accel[index] == pytest.approx(accel, abs=1e-9)
+
+
+#: Key 1 is unified (tanLocked 1) but not aligned: in -30 degrees, out 10.
+UNIFIED_NOT_ALIGNED = (
+    "    1 0 fixed fixed 1 0 0 0 3 0 3;\n"
+    "    20 4 fixed fixed 1 0 0 -30 3 10 4;\n"
+    "    40 0 fixed fixed 1 0 0 0 3 0 3;\n"
+)
+
+
+@pytest.mark.parametrize("package", ["maya", "houdini"])
+@pytest.mark.parametrize(("unified", "turns_the_other_side"), [("1", True), ("0", False)])
+def test_unified_tangents_that_are_not_aligned_turn_together_and_keep_their_angle(
+    window: MainWindow, tmp_path: Path, package: str, unified: str, turns_the_other_side: bool
+) -> None:
+    """Maya's unified tangents keep the angle between them when one is dragged; broken ones move alone.
+
+    The file's own numbers: in -30 degrees and out 10, so the in side stays 40
+    degrees below the out side, and keeps its weight of 3.
+    """
+    keys = UNIFIED_NOT_ALIGNED.replace("20 4 fixed fixed 1", f"20 4 fixed fixed {unified}")
+    open_framed(window, write_file(tmp_path, keys))
+    plot = window.maya_plot if package == "maya" else window.houdini_plot
+    window.model.set_selection({1})
+    QApplication.processEvents()
+    before = window.model.state()
+    in_angle = before.maya_in_angle[1]
+    assert (in_angle, before.maya_out_angle[1]) == pytest.approx((-30.0, 10.0), abs=1e-12)
+    drag_out_handle(plot, 1, 6, -25)
+    after = window.model.state()
+    out_angle = after.maya_out_angle[1]
+    assert abs(out_angle - 10.0) > 1.0
+    if turns_the_other_side:
+        assert after.maya_in_angle[1] == pytest.approx(out_angle - 40.0, abs=1e-9)
+    else:
+        assert after.maya_in_angle[1] == in_angle
+    assert after.maya_in_weight[1] == pytest.approx(3.0, rel=1e-12)
+    slope, accel = cv.maya_to_houdini(after.maya_in_angle[1], after.maya_in_weight[1], after.fps)
+    assert after.h_in_slope[1] == pytest.approx(slope, abs=1e-9)
+    assert after.h_in_accel[1] == pytest.approx(accel, abs=1e-9)
+    window.model.undo_stack.undo()
+    undone = window.model.state()
+    assert undone.maya_in_angle[1] == in_angle
+    assert undone.maya_out_angle[1] == before.maya_out_angle[1]
 
 
 def test_the_tooltip_names_the_flags_in_the_graph_editors_words(flagged: MainWindow) -> None:

@@ -90,6 +90,7 @@ EDITS = st.one_of(
         st.floats(-6.0, 6.0),
         st.floats(-60.0, 60.0),
         st.booleans(),
+        st.none() | st.floats(-180.0, 180.0),  # angle_between: unified tangents not aligned
     ),
     st.tuples(st.just("number"), ROW, st.sampled_from(FIELDS), st.sampled_from(NUMBERS)),
     st.tuples(st.just("flag"), ROW, st.sampled_from(sorted(KEY_FLAGS)), st.booleans()),
@@ -119,7 +120,9 @@ def _apply(model: EditorModel, edit: tuple) -> None:  # type: ignore[type-arg]
         row = args[0] % n
         model.move_keys({row: state.source_keys[row]}, args[1], args[2])
     elif kind == "handle":
-        model.set_handle(args[0], args[1] % n, args[2], args[3], args[4], unify=args[5])
+        model.set_handle(
+            args[0], args[1] % n, args[2], args[3], args[4], unify=args[5], angle_between=args[6]
+        )
     elif kind == "flag":
         model.set_key_flag([args[0] % n], args[1], args[2])
     else:

@@ -469,7 +469,14 @@ class EditorModel(QObject):
         )
 
     def set_handle(
-        self, package: str, index: int, side: str, dx_frames: float, dy: float, unify: bool = False
+        self,
+        package: str,
+        index: int,
+        side: str,
+        dx_frames: float,
+        dy: float,
+        unify: bool = False,
+        angle_between: float | None = None,
     ) -> bool:
         """Set a handle from its offset to the key in (frames, value), as drawn in ``package``'s plot.
 
@@ -477,12 +484,18 @@ class EditorModel(QObject):
         points back in time); in the Houdini plot it gives the slope and accel.
         The result is converted to the source curve.  ``unify`` also turns the
         other side to the same direction (a smooth key stays smooth).
+        ``angle_between`` (degrees, the other side's Maya angle minus this
+        side's) turns the other side with this one and keeps that angle between
+        them: Maya's unified tangents that are not aligned.  Either way the
+        other side keeps its weight.
         """
         state = self.state()
         if state is None:
             return False
         try:
             key = _handle_key(state, package, index, side, dx_frames, dy, unify)
+            if angle_between is not None and not unify:
+                key = _other_side_turned(state, index, side, key, angle_between)
         except ValueError as error:  # a tangent the other package cannot hold (e.g. inf accel)
             self.message.emit(f"Refused: {error}")
             return False
@@ -915,6 +928,20 @@ def _handle_key(
             staged = state.with_source_keys(index, [key])[0]
             key = source_key_with_houdini_tangent(staged, index, other, slope, None)
     return key
+
+
+def _other_side_turned(
+    state: CurveState, index: int, side: str, key: Any, angle_between: float
+) -> Any:
+    """``key`` (key ``index`` with ``side`` set) with its other side at ``angle_between`` degrees from it.
+
+    The angle is Maya's (frames, value), held to [-90, 90]; the other side
+    keeps its weight.
+    """
+    staged = state.with_source_keys(index, [key])[0]
+    other = "in" if side == "out" else "out"
+    angle = float(getattr(staged, f"maya_{side}_angle")[index]) + angle_between
+    return source_key_with_maya_tangent(staged, index, other, min(max(angle, -90.0), 90.0), None)
 
 
 def _retimed_breakdowns(state: CurveState, moved: list[int], dframe: float) -> dict[int, Any]:

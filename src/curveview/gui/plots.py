@@ -987,9 +987,18 @@ class CurvePlot(pg.PlotWidget):
             smooth = abs(state.maya_in_angle[hit.index] - state.maya_out_angle[hit.index]) < 1e-9
         else:
             smooth = state.h_in_slope[hit.index] == state.h_out_slope[hit.index]
-        broken = state.key_flags(hit.index).get("tangents_locked") is False
-        if broken or state.slopes_untied_in_file(hit.index):
+        locked = state.key_flags(hit.index).get("tangents_locked")
+        if locked is False or state.slopes_untied_in_file(hit.index):
             smooth = False  # broken (Maya) or untied (Houdini) in the file: each handle moves alone
+        # Unified in the file but not aligned: the other side turns with this one, as in
+        # Maya's Graph Editor, and keeps the angle between them.
+        angle_between = None
+        if locked is True and not smooth and self.options.unify:
+            other = "in" if hit.side == "out" else "out"
+            angle_between = float(
+                getattr(state, f"maya_{other}_angle")[hit.index]
+                - getattr(state, f"maya_{hit.side}_angle")[hit.index]
+            )
         self.model.begin_drag()
         self._grabbed = (hit.index, hit.side)
         return {
@@ -999,6 +1008,7 @@ class CurvePlot(pg.PlotWidget):
             "anchor": (float(apx[0]), float(apy[0])),
             "offset": (handle.x() - start.x(), handle.y() - start.y()),
             "smooth": bool(smooth and self.options.unify),
+            "angle_between": angle_between,
         }
 
     def _anchor(self, state: CurveState, index: int, side: str) -> float:
@@ -1080,7 +1090,17 @@ class CurvePlot(pg.PlotWidget):
         vm = self.view_map()
         dx = mx * scale / vm.sx
         dy = my * scale / vm.sy
-        self.model.set_handle(self.package, hit.index, hit.side, dx, dy, unify=bool(drag["smooth"]))
+        between = drag["angle_between"]
+        assert between is None or isinstance(between, float)
+        self.model.set_handle(
+            self.package,
+            hit.index,
+            hit.side,
+            dx,
+            dy,
+            unify=bool(drag["smooth"]),
+            angle_between=between,
+        )
 
 
 def _line_window(x: FloatArray, y: FloatArray, f0: float, f1: float) -> FloatArray:
