@@ -28,6 +28,7 @@ from PySide6.QtCore import QPoint
 from PySide6.QtWidgets import QApplication
 
 import curveview as cv
+from curveview.gui.model import EditError
 from curveview.gui.plots import Hit, hit_description
 from curveview.gui.window import MainWindow
 
@@ -353,6 +354,29 @@ def test_a_typed_frame_re_times_the_breakdowns_it_bounds(flagged: MainWindow) ->
     assert flagged.model.undo_stack.count() == 1
     flagged.model.set_number(2, "frame", "25")  # a breakdown typed itself moves alone
     assert flagged.model.state().frames.tolist() == [1.0, 10.0, 25.0, 34.0, 40.0, 50.0]
+    with pytest.raises(EditError, match="between the neighbouring keys at 10 and 34"):
+        flagged.model.set_number(2, "frame", "35")  # a breakdown cannot pass a key
+
+
+@pytest.mark.parametrize(
+    ("row", "typed", "frames"),
+    [
+        # The breakdown at 20 is halfway from 10 to 30, and stays halfway.
+        (1, 25.0, [1.0, 25.0, 27.5, 30.0, 40.0, 50.0]),
+        (3, 15.0, [1.0, 10.0, 12.5, 15.0, 40.0, 50.0]),
+    ],
+)
+def test_a_typed_frame_may_pass_the_breakdowns_it_re_times_as_a_drag_does(
+    flagged: MainWindow, row: int, typed: float, frames: list[float]
+) -> None:
+    flagged.model.set_number(row, "frame", str(typed))
+    assert flagged.model.state().frames.tolist() == frames
+    flagged.model.undo_stack.undo()
+    regular = 30.0 if row == 1 else 10.0  # the next regular key past the breakdown
+    limits = "1 and 30" if row == 1 else "10 and 40"
+    with pytest.raises(EditError, match=f"between the regular keys at {limits}"):
+        flagged.model.set_number(row, "frame", str(regular))
+    assert flagged.model.state().frames.tolist() == list(FLAGS)
 
 
 def test_the_tangents_menu_sets_mayas_key_flags_and_undo_takes_them_back(

@@ -541,11 +541,25 @@ class EditorModel(QObject):
         n = state.n_keys
         key = state.source_keys[row]
         if field == "frame":
-            lo = state.frames[row - 1] if row > 0 else -math.inf
-            hi = state.frames[row + 1] if row < n - 1 else math.inf
+            # The breakdowns the key bounds are re-timed with it (as a drag does), so the
+            # limits are the next keys past them.
+            breakdowns = state.breakdowns
+            follow = (
+                set()
+                if breakdowns is None
+                else set(breakdown_frames(state.frames, breakdowns, [row], 0.0))
+            )
+            before, after = row - 1, row + 1
+            while before in follow:
+                before -= 1
+            while after in follow:
+                after += 1
+            lo = state.frames[before] if before >= 0 else -math.inf
+            hi = state.frames[after] if after < n else math.inf
             if not lo < value < hi:
+                between = "neighbouring keys" if not follow else "regular keys"
                 raise EditError(
-                    f"frame {value:g} must lie between the neighbouring keys at {lo:g} and {hi:g}"
+                    f"frame {value:g} must lie between the {between} at {lo:g} and {hi:g}"
                 )
             new = moved_key(key, value - key.frame, 0.0)
         elif field == "value":
