@@ -337,6 +337,28 @@ def test_tangents_set_by_hand_lose_their_automatic_flags_only() -> None:
     assert cv.houdini.tangents_set_by_hand(only_auto).metadata == {}
 
 
+@pytest.mark.parametrize(
+    ("metadata", "automatic"),
+    [
+        ({"chn_options": ["autoslope", "ai", "ao"]}, True),
+        ({"chn_options": ["untie", "ao"]}, True),
+        ({"auto": "mM"}, True),
+        ({"auto": "A"}, True),
+        ({}, False),
+        ({"chn_options": ["untie", "is", "os"]}, False),
+        ({"auto": "v"}, False),  # tied values are not tangents
+        ({"chn_options": [["autoslope"], 3]}, False),  # a hand-edited document's odd words
+    ],
+)
+def test_automatic_in_file_reads_either_formats_marks(
+    metadata: dict[str, object], automatic: bool
+) -> None:
+    key = cv.HoudiniKey(1.0, 0.0, metadata=metadata)
+    assert cv.houdini.automatic_in_file(key) is automatic
+    # What tangents_set_by_hand leaves is never automatic.
+    assert cv.houdini.automatic_in_file(cv.houdini.tangents_set_by_hand(key)) is False
+
+
 def test_tangents_set_by_hand_survive_odd_option_words() -> None:
     """Options from a hand-edited JSON document may hold anything: only the automatic words go."""
     key = cv.HoudiniKey(1.0, 0.0, metadata={"chn_options": [["x"], "autoslope", 3, "ai"]})

@@ -183,6 +183,20 @@ def _is_auto_word(word: object) -> bool:
     return isinstance(word, str) and word in AUTO_OPTION_WORDS
 
 
+def automatic_in_file(key: HoudiniKey) -> bool:
+    """Whether ``key``'s file marks any of its slopes or accels automatic.
+
+    ``.chn`` options ``autoslope``, ``ai`` or ``ao``, or hscript ``chkey -o``
+    with ``m``, ``M``, ``a`` or ``A``.  Houdini computes such tangents itself;
+    curveview shows and evaluates the numbers the file holds.
+    """
+    options = key.metadata.get("chn_options")
+    if isinstance(options, list | tuple) and any(_is_auto_word(w) for w in options):
+        return True
+    letters = key.metadata.get("auto")
+    return isinstance(letters, str) and bool(AUTO_TANGENT_LETTERS.intersection(letters))
+
+
 def tangents_set_by_hand(key: HoudiniKey) -> HoudiniKey:
     """The key with its slopes and accels marked as set by hand: no automatic flag left on them.
 

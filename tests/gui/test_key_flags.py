@@ -269,12 +269,17 @@ def test_a_houdini_slope_set_by_hand_is_no_longer_automatic(
     path.write_text(CHN, encoding="utf-8")
     open_framed(window, path)
     assert segment_options(path) == ["autoslope ai ao"] * 3
+    automatic = "Automatic tangents: Houdini computes them itself"
+    for hit in (Hit("key", 1), Hit("handle", 1, "out")):
+        assert automatic in hit_description(window.model.state(), hit)
     plot = window.houdini_plot
     window.model.set_selection({1})
     QApplication.processEvents()
     drag_out_handle(plot, 1, 10, 25)
     state = window.model.state()
     assert state.h_out_slope[1] != 1.0
+    assert automatic not in hit_description(state, Hit("key", 1))  # set by hand now
+    assert automatic in hit_description(state, Hit("key", 0))
     out = tmp_path / "saved.chn"
     assert window.save_to(out)
     # The dragged key's segment is the second; a smooth key turns both sides, so it stays tied.

@@ -56,6 +56,7 @@ from curveview.gui.state import (
     function_label,
     tangent_type_label,
 )
+from curveview.houdini import automatic_in_file
 
 FloatArray = NDArray[np.float64]
 
@@ -1191,6 +1192,8 @@ def hit_description(state: CurveState, hit: Hit) -> str:
         ]
         if side == "out" and function:
             lines[-1] += f" · {function}"
+        if state.kind != MAYA and automatic_in_file(houdini_key):
+            lines.append(AUTOMATIC_NOTE)
         return "\n".join(lines)
     value = f"value {state.maya_values[i]:.6g}"
     if houdini_key.in_value is not None and houdini_key.in_value != houdini_key.value:
@@ -1211,7 +1214,16 @@ def hit_description(state: CurveState, hit: Hit) -> str:
     houdini_flags = state.file_flags_text(i)
     if houdini_flags:
         lines.append("Houdini file: " + houdini_flags)
+    if state.kind != MAYA and automatic_in_file(houdini_key):
+        lines.append(AUTOMATIC_NOTE)
     return "\n".join(lines)
+
+
+#: The tooltip's line for a Houdini key whose file marks its tangents automatic.
+AUTOMATIC_NOTE = (
+    "Automatic tangents: Houdini computes them itself; shown are the file's numbers, "
+    "which curveview does not recompute when keys move"
+)
 
 
 def _flag_words(flags: dict[str, bool]) -> list[str]:
