@@ -238,6 +238,37 @@ def test_fps_opcf_frames_and_merging(tmp_path: Path) -> None:
     assert not any("no fps" in w for w in doc.warnings)
 
 
+@pytest.mark.parametrize("seconds", [1.6666666666666665e306, -1.6e306, 1e300])
+def test_keys_past_the_nanosecond_range_are_read_and_merged(tmp_path: Path, seconds: float) -> None:
+    """Times whose nanoseconds overflow a double (|t| > 1.8e299 s): read, and two chkeys at one time are one key.
+
+    Before, ``round(seconds * 1e9)`` raised OverflowError, and the file was refused as
+    unreadable; curveview writes such files itself for keys typed at frame 1e308.
+    """
+    path = tmp_path / "far.cmd"
+    path.write_text(
+        "fps 60\nchadd -t 0 1 n tx\n"
+        "chkey -t 0 -v 1 -m 0 -a 0.3 -A 0.3 -F 'bezier()' n/tx\n"
+        f"chkey -t {seconds!r} -v 2 -F 'bezier()' n/tx\n"
+        f"chkey -t {seconds!r} -M 5 n/tx\n"
+    )
+    channel = hscript.read(path).curves[0]
+    far = channel.keys[0] if seconds < 0 else channel.keys[-1]
+    assert len(channel.keys) == 2
+    assert far.frame == seconds * 60.0 + 1.0
+    assert (far.value, far.out_slope) == (2.0, 5.0)
+
+
+def test_a_time_whose_frame_overflows_names_its_line(tmp_path: Path) -> None:
+    """-t 1.7e308 at 60 fps is a double, but its frame (t * fps + 1) is not."""
+    error = _bad(
+        tmp_path,
+        "fps 60\nchadd -t 0 1 n tx\nchkey -t 0 -v 1 n/tx\nchkey -t -1.7e308 -v 2 n/tx\n",
+    )
+    assert error.line == 4
+    assert "-1.7e+308 s" in str(error) and "60 fps" in str(error)
+
+
 # -- property -------------------------------------------------------------------------------
 
 _finite = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)

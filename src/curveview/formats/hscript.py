@@ -25,6 +25,7 @@ change channels (``chkeymv``, ``chstretch``, ...) are reported.
 from __future__ import annotations
 
 import fnmatch
+import math
 import posixpath
 import re
 from collections.abc import Sequence
@@ -219,7 +220,7 @@ class _ChannelDraft:
     line: int
     range_slots: tuple[int, int] | None = None
     range_unit: str = "t"
-    keys: dict[int, _Draft] = field(default_factory=dict)
+    keys: dict[float, _Draft] = field(default_factory=dict)
 
 
 class _Reader:
@@ -426,7 +427,11 @@ class _Reader:
                 seconds = float(numbers[flags["t"]])
             else:
                 seconds = (float(numbers[flags["f"]]) - 1.0) / rate
-            key_id = round(seconds * 1e9)
+            # Commands at the same time (to the nanosecond) set one key.  Past about
+            # 1.8e299 s the nanoseconds overflow, and doubles there lie far more than a
+            # nanosecond apart: the time itself is the key.
+            nanoseconds = seconds * 1e9
+            key_id: float = round(nanoseconds) if math.isfinite(nanoseconds) else seconds
             existing = draft.keys.get(key_id)
             if existing is None:
                 draft.keys[key_id] = _Draft(line, {**flags, "seconds": seconds})
@@ -442,7 +447,8 @@ class _Reader:
     def channel(self, draft: _ChannelDraft, numbers: np.ndarray, fps: float) -> HoudiniChannel:
         drafts = sorted(draft.keys.values(), key=lambda d: d.flags["seconds"])
         seconds = np.array([d.flags["seconds"] for d in drafts], dtype=np.float64)
-        frames = frames_from_seconds(seconds, fps)
+        with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported below
+            frames = frames_from_seconds(seconds, fps)
         keys = []
 
         def num(flags: dict[str, Any], letter: str) -> float | None:
@@ -450,6 +456,12 @@ class _Reader:
 
         for d, frame in zip(drafts, frames, strict=True):
             f = d.flags
+            if not math.isfinite(frame):
+                raise self.error(
+                    d.line,
+                    f"chkey at {f['seconds']!r} s on {draft.name!r}: at {fps:g} fps its frame "
+                    "is past the largest number a frame can hold",
+                )
             v_in, v_out = num(f, "v"), num(f, "V")
             if v_in is None and v_out is None:
                 raise self.error(
