@@ -254,6 +254,28 @@ def test_fps_change_on_a_houdini_channel_keeps_maya_angles(qapp) -> None:  # typ
     assert after.h_out_slope[0] == pytest.approx(before["h_out_slope"][0] * 25.0 / 24.0, rel=1e-12)
 
 
+def test_a_frame_rate_the_curve_shown_cannot_take_is_refused(qapp) -> None:  # type: ignore[no-untyped-def]
+    """Values 1e307 a frame apart: spline tangents fit in a double at 1 fps (1e307 a second), not at 24.
+
+    Before, the change was taken and the window was left with nothing to edit.
+    """
+    keys = [cv.MayaKey(f, v, "spline", "spline") for f, v in ((1, 0.0), (2, 1e307), (3, -1e307))]
+    steep = cv.MayaCurve(keys, fps=1.0, weighted=False, name="steep")
+    m = EditorModel()
+    m.set_document(Document(curves=[steep], fps=1.0))
+    said: list[str] = []
+    m.message.connect(said.append)
+    before = m.state()
+    assert before is not None
+    with np.errstate(over="ignore", invalid="ignore"):
+        assert not m.set_fps(24.0)
+    assert said and "at 24 fps" in said[-1] and "steep cannot be converted" in said[-1]
+    assert m.state() is before and m.document.fps == 1.0
+    assert m.undo_stack.count() == 0
+    assert m.set_fps(2.0)  # a rate it can take (2e307 a second)
+    assert m.state() is not None and m.document.fps == 2.0
+
+
 def test_tangent_types(model: EditorModel) -> None:
     """Setting a computed type clears the numbers; fixed keeps the resolved ones."""
     before = snapshot(model)

@@ -436,6 +436,21 @@ def test_fps_combo_reconverts(window: MainWindow) -> None:
     assert "not a frame rate" in window.statusBar().currentMessage()
 
 
+def test_a_refused_frame_rate_leaves_the_combo_on_the_rate_in_use(window: MainWindow) -> None:
+    """Spline keys 1e307 apart a frame fit at 15 fps (1.5e308 a second), not at 24: refused, the combo goes back."""
+    keys = [cv.MayaKey(f, v, "spline", "spline") for f, v in ((1, 0.0), (2, 5e306), (3, -5e306))]
+    steep = cv.MayaCurve(keys, fps=15.0, weighted=False, name="steep")
+    window.load_document(cv.Document(curves=[steep], fps=15.0, format="test"), None)
+    combo = window.fps_combo
+    assert combo.currentData() == 15.0
+    with np.errstate(over="ignore", invalid="ignore"):
+        combo.setCurrentIndex(combo.findData(24.0))
+        combo.activated.emit(combo.currentIndex())
+    assert "Refused: at 24 fps" in window.statusBar().currentMessage()
+    assert combo.currentData() == 15.0 and window.model.document.fps == 15.0
+    assert window.model.state() is not None
+
+
 CORPUS_FILES = [
     ("maya/ssbh_editor_example.anim", "anim"),
     ("houdini/sidefxlabs_dembones_sphere1.chn", "chn"),

@@ -882,6 +882,16 @@ class EditorModel(QObject):
         except ValueError as error:
             self.message.emit(f"Refused: {error}")
             return False
+        # As any edit: refused if the curve shown could be converted and no longer can
+        # (Maya's angles stay, so Houdini's slopes scale with the rate and may overflow).
+        # Other curves are converted when shown, and say so then.
+        if self.state() is not None:
+            try:
+                build_state(after[self.current], self.non_weighted)
+            except ValueError as error:
+                message = conversion_message(after[self.current], error)
+                self.message.emit(f"Refused: at {rate:g} fps, {message}")
+                return False
         self.undo_stack.push(
             DocumentCommand(
                 self, before, after, self.document.fps, rate, f"Frame rate {rate:g} fps"

@@ -927,7 +927,12 @@ class MainWindow(QMainWindow):
             return
         rate = self.fps_combo.itemData(index)
         if rate is not None:
-            self.model.set_fps(float(rate))
+            self._set_fps(float(rate))
+
+    def _set_fps(self, rate: float) -> None:
+        """Set the frame rate; a refused one leaves the combo showing the rate in use."""
+        if not self.model.set_fps(rate):
+            self._sync_controls()
 
     def _fps_typed(self) -> None:
         if self._updating_controls:
@@ -935,7 +940,7 @@ class MainWindow(QMainWindow):
         text = self.fps_combo.currentText().strip()
         i = self.fps_combo.findText(text)
         if i >= 0:
-            self.model.set_fps(float(self.fps_combo.itemData(i)))
+            self._set_fps(float(self.fps_combo.itemData(i)))
             return
         token = text.split(" ")[0].lower()
         rate: float | None = MAYA_TIME_UNITS.get(token)
@@ -950,7 +955,7 @@ class MainWindow(QMainWindow):
             self.status(f"Refused: frame rate must be > 0, got {text!r}")
             self._sync_controls()
             return
-        self.model.set_fps(rate)
+        self._set_fps(rate)
 
     def _weighted_toggled(self, on: bool) -> None:
         if not self._updating_controls:
