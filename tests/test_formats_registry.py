@@ -57,6 +57,21 @@ def test_atomic_write_keeps_the_old_file_when_writing_fails(tmp_path: Path) -> N
     assert [p.name for p in tmp_path.iterdir()] == ["keys.chn"]
 
 
+@pytest.mark.parametrize("suffix", [".chn", ".cmd"])
+def test_a_curve_houdini_cannot_hold_is_named_and_the_old_file_kept(
+    tmp_path: Path, suffix: str
+) -> None:
+    """Spline keys 1e308 a frame apart: 2.4e309 a second at 24 fps, past the largest double."""
+    keys = [cv.MayaKey(f, v, "spline", "spline") for f, v in ((1, 0.0), (2, 1e308), (3, 0.0))]
+    steep = cv.MayaCurve(keys, fps=24.0, weighted=False, name="cube.translateX")
+    target = tmp_path / f"keys{suffix}"
+    target.write_text("old contents")
+    with pytest.raises(ValueError, match=r"^cube\.translateX cannot be converted to Houdini: "):
+        cv.save(cv.Document(curves=[steep], fps=24.0), target)
+    assert target.read_text() == "old contents"
+    assert [p.name for p in tmp_path.iterdir()] == [target.name]
+
+
 def test_saved_file_gets_an_ordinary_mode(tmp_path: Path) -> None:
     umask = os.umask(0o022)
     try:

@@ -780,9 +780,13 @@ def _to_maya(curve: Any) -> MayaCurve:
     if isinstance(curve, MayaCurve):
         return curve
     if isinstance(curve, HoudiniChannel):
-        from curveview.bridge import to_maya  # imported here: the bridge imports the models
+        # imported here: the bridge imports the models
+        from curveview.bridge import conversion_message, to_maya
 
-        return to_maya(curve)
+        try:
+            return to_maya(curve)
+        except ValueError as error:  # a number Maya cannot hold: say which curve
+            raise ValueError(conversion_message(curve, error)) from error
     raise FormatError("", f"cannot write a {type(curve).__name__} as a Maya curve")
 
 

@@ -985,7 +985,7 @@ def format_channel(channel: HoudiniChannel, token: str) -> str:
 
 def as_houdini_channels(curves: Iterable[Any]) -> list[HoudiniChannel]:
     """Houdini channels for a document's curves: Maya curves go through :func:`curveview.bridge.to_houdini`."""
-    from curveview.bridge import to_houdini
+    from curveview.bridge import conversion_message, to_houdini
     from curveview.maya import MayaCurve
 
     out = []
@@ -993,7 +993,10 @@ def as_houdini_channels(curves: Iterable[Any]) -> list[HoudiniChannel]:
         if isinstance(curve, HoudiniChannel):
             out.append(curve)
         elif isinstance(curve, MayaCurve):
-            out.append(to_houdini(curve))
+            try:
+                out.append(to_houdini(curve))
+            except ValueError as error:  # a number Houdini cannot hold: say which curve
+                raise ValueError(conversion_message(curve, error)) from error
         else:
             raise TypeError(f"cannot write {type(curve).__name__} as a Houdini channel")
     return out
