@@ -632,6 +632,26 @@ def test_segment_lengths_that_add_up_past_a_float_are_refused_at_their_line(
     assert "add up past what a float holds" in str(caught.value)
 
 
+def test_a_start_whose_frame_overflows_is_named_at_its_line(tmp_path: Path) -> None:
+    """start = 1e308 s is a double, but at 24 fps its frame is not (a .chn has no rate of its own).
+
+    Before, the error pointed at the first segment and its length ('got 0').
+    """
+    path = tmp_path / "far.chn"
+    path.write_text(
+        "{\n    channel tx {\n      lefttype = extend\n      righttype = extend\n"
+        "      start = 1e+308\n"
+        "      segment { length = 0 value = 2 2 expr = bezier() }\n    }\n}\n"
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(cv.FormatError) as caught:
+            chn.read(path, fps=24.0)
+    assert caught.value.line == 5
+    assert "start = 1e+308 s: at 24 fps" in str(caught.value)
+    assert len(chn.read(path, fps=1.0).curves[0].keys) == 1  # at 1 fps it is a frame
+
+
 def test_options_gain_the_untie_letters_the_numbers_need(tmp_path: Path) -> None:
     """A key tied in the file whose slopes differ now is written untied; a key as read keeps its words."""
     tied_then_edited = HoudiniKey(

@@ -694,6 +694,12 @@ def _build_channel(
         seconds = np.cumsum(np.concatenate([[start], lengths]))
         frames = frames_from_seconds(seconds if open_end else seconds[:n], fps)
     overflowed = np.flatnonzero(~np.isfinite(frames))
+    if overflowed.size and overflowed[0] == 0 and raw.start is not None:
+        raise source.error(
+            raw.start[1],
+            f"start = {raw.start[0]} s: at {fps:g} fps its frame (seconds * fps + 1) is past "
+            "what a float holds; expected a time in range",
+        )
     if overflowed.size:
         raise numbers.error(
             first + min(int(overflowed[0]), n - 1),
