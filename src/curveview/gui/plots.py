@@ -991,8 +991,8 @@ class CurvePlot(pg.PlotWidget):
         locked = state.key_flags(hit.index).get("tangents_locked")
         if locked is False or state.slopes_untied_in_file(hit.index):
             smooth = False  # broken (Maya) or untied (Houdini) in the file: each handle moves alone
-        # Unified in the file but not aligned: the other side turns with this one, as in
-        # Maya's Graph Editor, and keeps the angle between them.
+        # Unified in the file but not aligned: the other side turns with this one and keeps
+        # the angle between them (docs/gui.md gives the sources for this reading).
         angle_between = None
         if locked is True and not smooth and self.options.unify:
             other = "in" if hit.side == "out" else "out"
