@@ -41,6 +41,7 @@ from curveview.gui.state import (
     houdini_key_with_tangent,
     maya_key_with_tangent,
     moved_key,
+    neighbours_past,
     source_key_with_houdini_tangent,
     source_key_with_maya_tangent,
     source_kind,
@@ -543,17 +544,8 @@ class EditorModel(QObject):
         if field == "frame":
             # The breakdowns the key bounds are re-timed with it (as a drag does), so the
             # limits are the next keys past them.
-            breakdowns = state.breakdowns
-            follow = (
-                set()
-                if breakdowns is None
-                else set(breakdown_frames(state.frames, breakdowns, [row], 0.0))
-            )
-            before, after = row - 1, row + 1
-            while before in follow:
-                before -= 1
-            while after in follow:
-                after += 1
+            follow = state.retimed_breakdowns([row])
+            before, after = neighbours_past(row, n, follow)
             lo = state.frames[before] if before >= 0 else -math.inf
             hi = state.frames[after] if after < n else math.inf
             if not lo < value < hi:

@@ -52,8 +52,8 @@ from curveview.gui.sampling import Sampler
 from curveview.gui.state import (
     MAYA,
     CurveState,
-    breakdown_frames,
     function_label,
+    neighbours_past,
     tangent_type_label,
 )
 from curveview.houdini import automatic_in_file
@@ -963,12 +963,7 @@ class CurvePlot(pg.PlotWidget):
             if hit.index not in self.model.selection:
                 self.model.set_selection({hit.index})
             origins = {i: state.source_keys[i] for i in sorted(self.model.selection)}
-            breakdowns = state.breakdowns
-            follow = (
-                ()
-                if breakdowns is None
-                else tuple(breakdown_frames(state.frames, breakdowns, list(origins), 0.0))
-            )
+            follow = tuple(sorted(state.retimed_breakdowns(list(origins))))
             self.model.begin_drag()
             return {
                 "mode": "key",
@@ -1274,16 +1269,11 @@ def _frame_delta_bounds(
     gap = 1.0 if snap else 1e-3
     n = frames.size
     for i in selected:
-        j = i - 1
-        while j >= 0 and j in follows:
-            j -= 1
-        if j >= 0 and j not in sel:
-            lo = max(lo, frames[j] - frames[i] + gap * (i - j))
-        j = i + 1
-        while j < n and j in follows:
-            j += 1
-        if j < n and j not in sel:
-            hi = min(hi, frames[j] - frames[i] - gap * (j - i))
+        before, after = neighbours_past(i, n, follows)
+        if before >= 0 and before not in sel:
+            lo = max(lo, frames[before] - frames[i] + gap * (i - before))
+        if after < n and after not in sel:
+            hi = min(hi, frames[after] - frames[i] - gap * (after - i))
     if lo > hi:
         return 0.0, 0.0
     if snap:

@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 import warnings
 import weakref
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass, fields, replace
 from typing import Any, Literal
 
@@ -338,6 +338,13 @@ class CurveState:
         found = mask if mask.any() else None
         _last_breakdowns = (flags, found)
         return found
+
+    def retimed_breakdowns(self, moved: Sequence[int]) -> frozenset[int]:
+        """The breakdowns that move in time when keys ``moved`` do (:func:`breakdown_frames`); often none."""
+        breakdowns = self.breakdowns
+        if breakdowns is None:
+            return frozenset()
+        return frozenset(breakdown_frames(self.frames, breakdowns, moved, 0.0))
 
     # -- geometry for drawing ---------------------------------------------------
 
@@ -806,6 +813,21 @@ def breakdown_frames(
     share = (frames[free] - frames[left]) / (frames[right] - frames[left])
     placed = new[left] + share * (new[right] - new[left])
     return dict(zip(free.tolist(), placed.tolist(), strict=True))
+
+
+def neighbours_past(index: int, n: int, passed: Collection[int]) -> tuple[int, int]:
+    """The nearest keys before and after key ``index`` (of ``n``) that are not in ``passed``.
+
+    -1 or ``n`` where there is none.  ``passed`` are the breakdowns a move
+    re-times (:meth:`CurveState.retimed_breakdowns`): a moved key may pass
+    them, and stops at the keys beyond.
+    """
+    before, after = index - 1, index + 1
+    while before in passed:
+        before -= 1
+    while after in passed:
+        after += 1
+    return before, after
 
 
 def _with_keys(curve: Any, keys: Sequence[Any]) -> Any:
