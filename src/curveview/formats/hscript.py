@@ -233,6 +233,8 @@ class _Reader:
         self.warnings: list[str] = []
         self.cwd = ""
         self.pending: list[tuple[_ChannelDraft, int, dict[str, Any]]] = []
+        # resolve()'s answers: an opscript names the same few channels on every line.
+        self._resolved: dict[tuple[str, str], str] = {}
 
     def error(self, line: int, message: str) -> FormatError:
         return FormatError(self.path, message, line=line)
@@ -257,8 +259,12 @@ class _Reader:
         return values
 
     def resolve(self, node: str) -> str:
-        joined = posixpath.normpath(posixpath.join("/" + self.cwd, node))
-        return joined.strip("/") if joined != "/" else ""
+        """``node`` as a path from the top, read from the network ``opcf`` is in."""
+        known = self._resolved.get((self.cwd, node))
+        if known is None:
+            joined = posixpath.normpath(posixpath.join("/" + self.cwd, node))
+            known = self._resolved[(self.cwd, node)] = joined.strip("/") if joined != "/" else ""
+        return known
 
     # -- commands -------------------------------------------------------------
 
@@ -377,7 +383,8 @@ class _Reader:
                 self.number_lines[k], f"expected a finite number, got {self.numbers[k]!r}"
             )
         fps = self.frame_rate(numbers, fps_events)
-        channels = self.build(numbers, fps, fps_events)
+        # Python floats: the per-key work below indexes them one at a time.
+        channels = self.build(numbers.tolist(), fps, fps_events)
         return Document(
             curves=list(channels),
             fps=fps,
@@ -413,7 +420,7 @@ class _Reader:
         return DEFAULT_FPS
 
     def build(
-        self, numbers: np.ndarray, fps: float, fps_events: list[tuple[int, int]]
+        self, numbers: list[float], fps: float, fps_events: list[tuple[int, int]]
     ) -> list[HoudiniChannel]:
         # Key times in seconds; -f frames use the fps in force when the command ran.
         first_rate = float(numbers[fps_events[0][1]]) if fps_events else fps
@@ -444,7 +451,7 @@ class _Reader:
             out.append(self.channel(draft, numbers, fps))
         return out
 
-    def channel(self, draft: _ChannelDraft, numbers: np.ndarray, fps: float) -> HoudiniChannel:
+    def channel(self, draft: _ChannelDraft, numbers: list[float], fps: float) -> HoudiniChannel:
         drafts = sorted(draft.keys.values(), key=lambda d: d.flags["seconds"])
         seconds = np.array([d.flags["seconds"] for d in drafts], dtype=np.float64)
         with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported below
@@ -452,7 +459,7 @@ class _Reader:
         keys = []
 
         def num(flags: dict[str, Any], letter: str) -> float | None:
-            return float(numbers[flags[letter]]) if letter in flags else None
+            return numbers[flags[letter]] if letter in flags else None
 
         for d, frame in zip(drafts, frames, strict=True):
             f = d.flags
@@ -491,17 +498,19 @@ class _Reader:
             if "o" in f:
                 metadata["auto"] = f["o"]
             assert value is not None
+            # Every number was checked finite in one pass (``convert``), the accels and
+            # the frame just above: the constructor's own checks would repeat them.
             keys.append(
-                HoudiniKey(
-                    frame=float(frame),
-                    value=value,
-                    in_slope=in_slope,
-                    out_slope=out_slope,
-                    in_accel=in_accel,
-                    out_accel=out_accel,
-                    function=f.get("F", "bezier()"),
-                    in_value=None if entering == value else entering,
-                    metadata=metadata,
+                HoudiniKey._trusted(
+                    float(frame),
+                    value,
+                    in_slope,
+                    out_slope,
+                    in_accel,
+                    out_accel,
+                    f.get("F", "bezier()"),
+                    None if entering == value else entering,
+                    metadata,
                 )
             )
         channel_md: dict[str, Any] = {"node": draft.node, "hscript_channel": draft.chan}
