@@ -6,6 +6,7 @@ mouse-move events that arrive faster than 100 per second.
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Iterator
 
 import pytest
@@ -19,6 +20,23 @@ from PySide6.QtWidgets import QApplication
 
 from curveview.gui.app import application
 from curveview.gui.window import MainWindow
+
+
+@pytest.fixture()
+def collect_dropped_models() -> Iterator[None]:
+    """Free the editor models a test dropped when it ends, not in a later test's event loop.
+
+    For the modules that make models with no parent (``pytestmark``).  Connected
+    to their own idle timers they form reference cycles, so the garbage
+    collector frees them when it next runs.  When that run came from inside a
+    dropped model's own timer event (its slot allocating, in a later test's
+    ``processEvents``), Qt went on with the freed timer and the process crashed:
+    the model fuzz with ``--hypothesis-seed=3`` before the key-flag tests.
+    Between tests nothing is being delivered.  (The window owns its one model;
+    only tests drop models.)
+    """
+    yield
+    gc.collect()
 
 
 @pytest.fixture(autouse=True)

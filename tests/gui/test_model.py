@@ -23,6 +23,9 @@ from curveview.gui.model import EditError, EditorModel
 from curveview.gui.state import HOUDINI, MAYA
 from curveview.houdini import HoudiniChannel, HoudiniKey
 
+#: These tests drop editor models: free them between tests (conftest.py says why).
+pytestmark = pytest.mark.usefixtures("collect_dropped_models")
+
 NUMBERS = (
     "frames",
     "maya_values",

@@ -28,6 +28,9 @@ from curveview.gui.table import FIELDS
 from curveview.houdini import EXTRAPOLATIONS, FUNCTIONS, HoudiniChannel, HoudiniKey
 from curveview.maya import INFINITY_MODES, KEY_FLAGS, TANGENT_TYPES
 
+#: These tests drop editor models: free them between tests (conftest.py says why).
+pytestmark = pytest.mark.usefixtures("collect_dropped_models")
+
 
 def _documents() -> list[Document]:
     weighted = long_curve(12, 3, auto_every=3, max_angle=80.0, name="weighted")
