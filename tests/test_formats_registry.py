@@ -66,7 +66,9 @@ def test_a_curve_houdini_cannot_hold_is_named_and_the_old_file_kept(
     steep = cv.MayaCurve(keys, fps=24.0, weighted=False, name="cube.translateX")
     target = tmp_path / f"keys{suffix}"
     target.write_text("old contents")
-    with pytest.raises(ValueError, match=r"^cube\.translateX cannot be converted to Houdini: "):
+    with pytest.raises(
+        cv.bridge.ConversionError, match=r"^cube\.translateX cannot be converted to Houdini: "
+    ):
         cv.save(cv.Document(curves=[steep], fps=24.0), target)
     assert target.read_text() == "old contents"
     assert [p.name for p in tmp_path.iterdir()] == [target.name]

@@ -224,6 +224,7 @@ def test_weights_of_a_non_weighted_curve_are_refused(model: EditorModel) -> None
 def test_fps_change_reconverts(model: EditorModel) -> None:
     """A new frame rate: Maya's angles and weights stay, Houdini's slopes follow the new rate."""
     before = snapshot(model)
+    shown = model.state()
     assert model.set_fps(30.0)
     after = model.state()
     for name in ("maya_in_angle", "maya_out_angle", "maya_in_weight", "maya_out_weight"):
@@ -239,6 +240,10 @@ def test_fps_change_reconverts(model: EditorModel) -> None:
     model.undo_stack.undo()
     assert_exactly(before, snapshot(model))
     assert model.document.fps == 24.0
+    # The curve shown is not converted again by undo or redo: the states are kept.
+    assert model.state() is shown
+    model.undo_stack.redo()
+    assert model.state() is after
 
 
 def test_fps_change_on_a_houdini_channel_keeps_maya_angles(qapp) -> None:  # type: ignore[no-untyped-def]

@@ -205,10 +205,10 @@ def save(document: Document, path: str | Path, format: str | None = None) -> Non
     ------
     FormatError
         If the format cannot be written or the write fails.
-    ValueError
-        If a curve cannot be converted to the target package (a number the
-        other package cannot hold); the message names the curve.  The file is
-        left as it was.
+    curveview.bridge.ConversionError
+        A ValueError: a curve cannot be converted to the target package (a
+        number the other package cannot hold); the message names the curve.
+        The file is left as it was.
     """
     file = Path(path)
     spec = spec_for(file, format)

@@ -780,13 +780,9 @@ def _to_maya(curve: Any) -> MayaCurve:
     if isinstance(curve, MayaCurve):
         return curve
     if isinstance(curve, HoudiniChannel):
-        # imported here: the bridge imports the models
-        from curveview.bridge import conversion_message, to_maya
+        from curveview.bridge import pair  # imported here: the bridge imports the models
 
-        try:
-            return to_maya(curve)
-        except ValueError as error:  # a number Maya cannot hold: say which curve
-            raise ValueError(conversion_message(curve, error)) from error
+        return pair(curve)[0]  # ConversionError naming the curve if it cannot be
     raise FormatError("", f"cannot write a {type(curve).__name__} as a Maya curve")
 
 

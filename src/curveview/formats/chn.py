@@ -991,7 +991,7 @@ def format_channel(channel: HoudiniChannel, token: str) -> str:
 
 def as_houdini_channels(curves: Iterable[Any]) -> list[HoudiniChannel]:
     """Houdini channels for a document's curves: Maya curves go through :func:`curveview.bridge.to_houdini`."""
-    from curveview.bridge import conversion_message, to_houdini
+    from curveview.bridge import pair
     from curveview.maya import MayaCurve
 
     out = []
@@ -999,10 +999,7 @@ def as_houdini_channels(curves: Iterable[Any]) -> list[HoudiniChannel]:
         if isinstance(curve, HoudiniChannel):
             out.append(curve)
         elif isinstance(curve, MayaCurve):
-            try:
-                out.append(to_houdini(curve))
-            except ValueError as error:  # a number Houdini cannot hold: say which curve
-                raise ValueError(conversion_message(curve, error)) from error
+            out.append(pair(curve)[1])  # ConversionError naming the curve if it cannot be
         else:
             raise TypeError(f"cannot write {type(curve).__name__} as a Houdini channel")
     return out

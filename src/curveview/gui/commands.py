@@ -147,6 +147,9 @@ class DocumentCommand(QUndoCommand):
         The document's frame rate before and after.
     text
         What the Edit menu shows.
+    states_before, states_after
+        States already built for some of those curves (the one shown), kept
+        so that redo and undo need not convert them again.
     """
 
     def __init__(
@@ -157,6 +160,8 @@ class DocumentCommand(QUndoCommand):
         fps_before: float,
         fps_after: float,
         text: str,
+        states_before: dict[int, CurveState] | None = None,
+        states_after: dict[int, CurveState] | None = None,
     ) -> None:
         super().__init__(text)
         self.model = model
@@ -164,11 +169,13 @@ class DocumentCommand(QUndoCommand):
         self.after = after
         self.fps_before = fps_before
         self.fps_after = fps_after
+        self.states_before = states_before or {}
+        self.states_after = states_after or {}
 
     def redo(self) -> None:
         """Apply the change."""
-        self.model._apply_sources(self.after, self.fps_after)
+        self.model._apply_sources(self.after, self.fps_after, self.states_after)
 
     def undo(self) -> None:
         """Restore the curves as they were."""
-        self.model._apply_sources(self.before, self.fps_before)
+        self.model._apply_sources(self.before, self.fps_before, self.states_before)

@@ -309,11 +309,17 @@ class EditorModel(QObject):
             self.curveChanged.emit(index, dirty)
         self._views_changed()
 
-    def _apply_sources(self, sources: dict[int, Curve], fps: float) -> None:
+    def _apply_sources(
+        self, sources: dict[int, Curve], fps: float, states: dict[int, CurveState] | None = None
+    ) -> None:
         for i, curve in sources.items():
             self.sources[i] = curve
             self._states.pop(i, None)
             self._unconvertible.pop(i, None)
+        for i, state in (states or {}).items():
+            # A state built for this very curve with the rule in use: no need to convert again.
+            if state.source is sources.get(i) and state.non_weighted == self.non_weighted:
+                self._states[i] = state
         self.document.fps = fps
         if self.current in sources:
             self.curveChanged.emit(self.current, None)
@@ -877,16 +883,26 @@ class EditorModel(QObject):
         # As any edit: refused if the curve shown could be converted and no longer can
         # (Maya's angles stay, so Houdini's slopes scale with the rate and may overflow).
         # Other curves are converted when shown, and say so then.
-        if self.state() is not None:
+        shown = self.state()
+        states_before, states_after = {}, {}
+        if shown is not None:
             try:
-                build_state(after[self.current], self.non_weighted)
+                converted = build_state(after[self.current], self.non_weighted)
             except ValueError as error:
                 message = conversion_message(after[self.current], error)
                 self.message.emit(f"Refused: at {rate:g} fps, {message}")
                 return False
+            states_before, states_after = {self.current: shown}, {self.current: converted}
         self.undo_stack.push(
             DocumentCommand(
-                self, before, after, self.document.fps, rate, f"Frame rate {rate:g} fps"
+                self,
+                before,
+                after,
+                self.document.fps,
+                rate,
+                f"Frame rate {rate:g} fps",
+                states_before,
+                states_after,
             )
         )
         return True
